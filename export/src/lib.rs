@@ -1,0 +1,1 @@
+//! recad export crate (being written).

@@ -1,0 +1,1 @@
+//! recad features crate (being written).

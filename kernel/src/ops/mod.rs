@@ -1,0 +1,1 @@
+//! Modelling operations. PLACEHOLDER module root.

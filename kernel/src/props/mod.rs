@@ -1,0 +1,3 @@
+//! Exact mass properties. PLACEHOLDER module root.
+
+pub mod quadrature;

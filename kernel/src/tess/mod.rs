@@ -1,0 +1,1 @@
+//! Tessellation. PLACEHOLDER module root.

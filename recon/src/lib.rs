@@ -1,0 +1,1 @@
+//! recad recon crate (being written).

@@ -1,0 +1,1 @@
+//! recad sketch crate (being written).
