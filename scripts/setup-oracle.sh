@@ -4,17 +4,18 @@
 # Tests find the interpreter through RECAD_ORACLE_PYTHON (set by scripts/test.sh) or this default.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
-req="$here/tests/oracle/requirements.txt"
+reqs=("$here"/tests/oracle/requirements*.txt)
 dir="${RECAD_ORACLE_DIR:-$HOME/.cache/recad/oracle-venv}"
 stamp="$dir/.recad-stamp"
-want=$(sha256sum "$req" | cut -d' ' -f1)
+want=$(cat "${reqs[@]}" | sha256sum | cut -d' ' -f1)
 if [ -x "$dir/bin/python" ] && [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$want" ]; then
   echo "$dir/bin/python"; exit 0
 fi
-rm -rf "$dir"
 mkdir -p "$(dirname "$dir")"
-python3 -m venv "$dir" >&2
-"$dir/bin/python" -m pip install --quiet --disable-pip-version-check -r "$req" >&2
+[ -x "$dir/bin/python" ] || python3 -m venv "$dir" >&2
+for r in "${reqs[@]}"; do
+  "$dir/bin/python" -m pip install --quiet --disable-pip-version-check -r "$r" >&2
+done
 # Fail here, not inside a test, if the environment does not import.
 "$dir/bin/python" -c "import OCP, build123d; from OCP.STEPControl import STEPControl_Reader" >&2
 echo "$want" > "$stamp"
