@@ -1,1 +1,11 @@
-//! Modelling operations. PLACEHOLDER module root.
+//! Modelling operations. Each takes a feature id (the prefix of the persistent names it
+//! creates) and a [`crate::Tolerance`], validates its input, and returns the new body with its
+//! [`crate::name::History`].
+//!
+//! - `primitives`: box, cylinder (and, from the same builder conventions, cone, sphere, torus);
+//! - `pcurve`: exact pcurves of curves lying on planes (shared by every builder).
+
+pub mod pcurve;
+pub mod primitives;
+
+pub use primitives::{make_box, make_cylinder};
