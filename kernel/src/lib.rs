@@ -19,6 +19,7 @@
 pub mod body;
 pub mod check;
 pub mod error;
+pub mod fixtures;
 pub mod geom;
 pub mod math;
 pub mod name;
