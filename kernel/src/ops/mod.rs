@@ -6,6 +6,8 @@
 //! - `pcurve`: exact pcurves of curves lying on planes (shared by every builder).
 
 pub mod pcurve;
+pub mod profile;
 pub mod primitives;
 
 pub use primitives::{make_box, make_cylinder};
+pub use profile::{Profile, ProfileLoop, ProfileSegment};
