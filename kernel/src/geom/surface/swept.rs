@@ -26,22 +26,59 @@ impl Revolution {
         let sv = rot * c.d1;
         let svv = rot * c.d2;
         let su = a.cross(p - o);
-        SurfaceDerivs { p, du: su, dv: sv, duu: a.cross(su), duv: a.cross(sv), dvv: svv }
+        SurfaceDerivs {
+            p,
+            du: su,
+            dv: sv,
+            duu: a.cross(su),
+            duv: a.cross(sv),
+            dvv: svv,
+        }
     }
+    /// Closest `(u, v)` to `p`. The surface point at angle `u'` on the circle of radius `r`
+    /// is nearest `p` at `u' = u(p)` (or at `u(p) + pi` with `r` measured the other way), so
+    /// inversion reduces exactly to the closest point on the meridian from `p` rotated into
+    /// the meridian half-plane, or from its mirror across the axis; the mirror can only win
+    /// when the first distance exceeds `p`'s distance to the axis.
     pub fn invert(&self, p: DVec3) -> DVec2 {
-        let l = self.frame.to_local(p);
-        let u = if l.x.hypot(l.y) > 0.0 { angle_0_tau(l.y, l.x) } else { 0.0 };
-        // Rotate p back into the meridian half-plane and find the closest meridian point.
-        let back = DQuat::from_axis_angle(self.frame.z, -u) * (p - self.frame.origin) + self.frame.origin;
+        let f = &self.frame;
+        let l = f.to_local(p);
+        let rho = l.x.hypot(l.y);
+        let u = if rho > 0.0 {
+            angle_0_tau(l.y, l.x)
+        } else {
+            0.0
+        };
         let dom = self.curve.domain();
-        let (v, _) = self.curve.closest(back, dom);
+        let near = f.origin + f.x * rho + f.z * l.z;
+        let (v, d) = self.curve.closest(near, dom);
+        if d > rho {
+            let far = f.origin - f.x * rho + f.z * l.z;
+            let (v2, d2) = self.curve.closest(far, dom);
+            if d2 < d {
+                return DVec2::new(
+                    crate::math::wrap(u + std::f64::consts::PI, 0.0, std::f64::consts::TAU),
+                    v2,
+                );
+            }
+        }
         DVec2::new(u, v)
     }
     pub fn transformed(&self, t: &DAffine3) -> (Revolution, UvMap) {
-        let s = Revolution { curve: Box::new(self.curve.transformed(t)), frame: self.frame.transformed_keep_z(t) };
+        let s = Revolution {
+            curve: Box::new(self.curve.transformed(t)),
+            frame: self.frame.transformed_keep_z(t),
+        };
         (s, UvMap::mirror_u_periodic_if(crate::math::is_mirror(t)))
     }
 }
+
+/// Below this `1 - |cos|` a curve's plane counts as perpendicular to the extrusion direction
+/// (and a line as parallel to it): the closed forms are exact there to rounding.
+const PARALLEL_EPS: f64 = 1e-12;
+/// Uniform seeds over one turn for an oblique conic's projection (an ellipse has at most four
+/// distance extrema, so 32 samples always separate the basins).
+const CONIC_SEEDS: usize = 32;
 
 /// The curve `c(u)` swept along the unit direction `dir`: `c(u) + v dir`.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -62,22 +99,61 @@ impl Extrusion {
             dvv: DVec3::ZERO,
         }
     }
+    /// Closest `(u, v)` to `p`: the closest point of the curve projected along `dir` onto the
+    /// plane perpendicular to it gives `u`, then `v` is the offset along `dir`. Closed form for
+    /// a line and for a circle or ellipse in a plane perpendicular to `dir` (the common
+    /// extruded profile); numeric otherwise (per knot span seeds for NURBS).
     pub fn invert(&self, p: DVec3) -> DVec2 {
         let d = self.dir;
         let perp = |x: DVec3| x - d * x.dot(d);
         let dom = self.curve.domain();
-        let dom = if dom.is_finite() { dom } else { Interval::new(-1e6, 1e6) };
-        let pp = perp(p);
-        let f = |u: f64| {
-            let c = self.curve.derivs(u);
-            [perp(c.p), perp(c.d1), perp(c.d2)]
+        let u = match &*self.curve {
+            Curve::Line(l) => {
+                // Minimise |o + t a + v d - p|^2: the 2x2 normal equations, `a` and `d` unit.
+                let q = p - l.origin;
+                let ad = l.dir.dot(d);
+                let det = 1.0 - ad * ad;
+                if det > PARALLEL_EPS {
+                    (q.dot(l.dir) - ad * q.dot(d)) / det
+                } else {
+                    0.0
+                }
+            }
+            Curve::Circle(c) if c.frame.z.dot(d).abs() >= 1.0 - PARALLEL_EPS => c.closest(p, dom).0,
+            Curve::Ellipse(e) if e.frame.z.dot(d).abs() >= 1.0 - PARALLEL_EPS => {
+                e.closest(p, dom).0
+            }
+            curve => {
+                let f = |u: f64| {
+                    let c = curve.derivs(u);
+                    [perp(c.p), perp(c.d1), perp(c.d2)]
+                };
+                let seeds: Vec<f64> = match curve {
+                    Curve::Nurbs(n) => {
+                        n.seed_params(dom, crate::geom::nurbs::curve3::seeds_per_span(n.degree))
+                    }
+                    _ => {
+                        let dom = if dom.is_finite() {
+                            dom
+                        } else {
+                            Interval::new(-1e6, 1e6)
+                        };
+                        (0..=CONIC_SEEDS)
+                            .map(|i| dom.lerp(i as f64 / CONIC_SEEDS as f64))
+                            .collect()
+                    }
+                };
+                project::closest_on_curve_seeded(&f, &seeds, perp(p)).0
+            }
         };
-        let (u, _) = project::closest_on_curve(f, dom, 64, pp);
         let v = (p - self.curve.point(u)).dot(d);
         DVec2::new(u, v)
     }
     pub fn transformed(&self, t: &DAffine3) -> (Extrusion, UvMap) {
-        let s = Extrusion { curve: Box::new(self.curve.transformed(t)), dir: t.transform_vector3(self.dir).normalize() };
+        let s = Extrusion {
+            curve: Box::new(self.curve.transformed(t)),
+            dir: t.transform_vector3(self.dir).normalize(),
+        };
         (s, UvMap::IDENTITY)
     }
 }
