@@ -1,0 +1,28 @@
+//! Argument parsing and dispatch, one module per subcommand.
+
+pub mod build;
+pub mod exit;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// recad: a parametric CAD feature modeler for reverse engineering.
+#[derive(Parser, Debug)]
+#[command(name = "recad", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Regenerate a model and export its parts (STL, STEP, IGES by extension) and a report.
+    Build(build::BuildArgs),
+}
+
+pub fn run(cli: Cli) -> ExitCode {
+    match cli.command {
+        Command::Build(a) => build::run(&a),
+    }
+}
