@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# The whole test suite, exactly as CI runs it (.ci/run calls this script).
+# 1. installs the pinned OpenCascade oracle (Python venv) and FreeCAD if they are missing;
+# 2. runs every Rust test in the workspace, with the oracles found through environment variables.
+# A missing oracle is a failure, never a skip.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+echo "== oracle environment"
+RECAD_ORACLE_PYTHON=$(bash scripts/setup-oracle.sh | tail -n 1)
+export RECAD_ORACLE_PYTHON
+"$RECAD_ORACLE_PYTHON" -c "import OCP; print('OpenCascade python:', OCP.__file__)"
+
+if [ -f scripts/setup-freecad.sh ]; then
+  echo "== FreeCAD (second reader)"
+  bash scripts/setup-freecad.sh
+fi
+
+echo "== cargo test"
+export CARGO_TERM_COLOR=never
+cargo test --workspace --all-targets --locked 2>&1
+echo "== doc tests"
+cargo test --workspace --doc --locked 2>&1
