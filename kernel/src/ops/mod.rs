@@ -8,6 +8,17 @@
 pub mod pcurve;
 pub mod profile;
 pub mod primitives;
+// extrude, profile validation, transforms (engineer: extrude)
+pub mod extrude;
+pub mod profile_check;
+pub mod profile_geom;
+pub mod profile_intersect;
+pub mod sweep_util;
+pub mod transform;
+pub mod uv_map;
 
 pub use primitives::{make_box, make_cylinder};
 pub use profile::{Profile, ProfileLoop, ProfileSegment};
+pub use extrude::{extrude, extrude_along, Extent};
+pub use profile_check::{validate, ValidProfile};
+pub use transform::{mirror, rotate, transformed, translate};
