@@ -1,0 +1,236 @@
+#!/usr/bin/env python3
+"""brep_oracle.py -- read many IGES / STEP files back with OpenCascade in one process.
+
+Usage: brep_oracle.py < request.json
+
+request: {"files": [{"path": "...", "sew": 1e-6 | null}, ...]}
+Prints one JSON object per file on its own line (prefixed "RESULT "), in request order, then
+"DONE". Reals are printed at full precision (the tests compare to 1e-7 relative).
+
+For each file: reader load/transfer fails and warnings, units, unique sub-shape counts,
+BRepCheck validity, shell closure, free edges, max tolerances, volume / area / centre of mass
+(GProp), optimal bounding box, and surface- and curve-type histograms. With "sew", faces
+are sewn at that tolerance into shells, closed shells made solids (orientation fixed by
+ShapeFix_Solid) and the same metrics reported under "sewn".
+
+The Rust tests run this in a child process: a malformed IGES file can crash OpenCascade, and
+a crash then fails the test instead of taking the test runner down.
+"""
+import json
+import os
+import sys
+import tempfile
+import traceback
+
+
+class CaptureFd1:
+    """OpenCascade prints to fd 1 directly; keep it out of our JSON stream."""
+
+    def __enter__(self):
+        sys.stdout.flush()
+        self.saved = os.dup(1)
+        self.tmp = tempfile.TemporaryFile()
+        os.dup2(self.tmp.fileno(), 1)
+        return self
+
+    def __exit__(self, *exc):
+        sys.stdout.flush()
+        os.dup2(self.saved, 1)
+        os.close(self.saved)
+        self.tmp.seek(0)
+        self.text = self.tmp.read().decode("utf-8", "replace")
+        self.tmp.close()
+        return False
+
+
+def checks(check_list):
+    fails, warns, msgs = 0, 0, []
+    check_list.Start()
+    while check_list.More():
+        ch = check_list.Value()
+        for i in range(1, ch.NbFails() + 1):
+            fails += 1
+            msgs.append("FAIL #%d: %s" % (check_list.Number(), ch.CFail(i, True)))
+        for i in range(1, ch.NbWarnings() + 1):
+            warns += 1
+            msgs.append("WARN #%d: %s" % (check_list.Number(), ch.CWarning(i, True)))
+        check_list.Next()
+    return {"fails": fails, "warnings": warns, "messages": msgs[:40]}
+
+
+def name(enum_value, prefix):
+    return str(enum_value).split(".")[-1].replace(prefix, "")
+
+
+def analyse(shape):
+    from OCP.TopAbs import TopAbs_SOLID, TopAbs_SHELL, TopAbs_FACE, TopAbs_EDGE, TopAbs_VERTEX
+    from OCP.TopExp import TopExp
+    from OCP.TopTools import TopTools_IndexedMapOfShape, TopTools_IndexedDataMapOfShapeListOfShape
+    from OCP.TopoDS import TopoDS
+    from OCP.BRep import BRep_Tool
+    from OCP.BRepCheck import BRepCheck_Analyzer
+    from OCP.GProp import GProp_GProps
+    from OCP.BRepGProp import BRepGProp
+    from OCP.Bnd import Bnd_Box
+    from OCP.BRepBndLib import BRepBndLib
+    from OCP.BRepAdaptor import BRepAdaptor_Surface, BRepAdaptor_Curve
+
+    out = {}
+    maps = {}
+    for key, kind in (("solids", TopAbs_SOLID), ("shells", TopAbs_SHELL), ("faces", TopAbs_FACE),
+                      ("edges", TopAbs_EDGE), ("vertices", TopAbs_VERTEX)):
+        m = TopTools_IndexedMapOfShape()
+        TopExp.MapShapes_s(shape, kind, m)
+        maps[key] = m
+    out["counts"] = {k: m.Extent() for k, m in maps.items()}
+    out["valid"] = bool(BRepCheck_Analyzer(shape).IsValid())
+    sh = maps["shells"]
+    out["all_shells_closed"] = sh.Extent() > 0 and all(
+        BRep_Tool.IsClosed_s(sh.FindKey(i)) for i in range(1, sh.Extent() + 1))
+    ef = TopTools_IndexedDataMapOfShapeListOfShape()
+    TopExp.MapShapesAndAncestors_s(shape, TopAbs_EDGE, TopAbs_FACE, ef)
+    free = 0
+    for i in range(1, ef.Extent() + 1):
+        e = TopoDS.Edge_s(ef.FindKey(i))
+        if BRep_Tool.Degenerated_s(e):
+            continue
+        faces = TopTools_IndexedMapOfShape()
+        for f in ef.FindFromIndex(i):
+            faces.Add(f)
+        n = faces.Extent()
+        if n == 0 or (n == 1 and not BRep_Tool.IsClosed_s(e, TopoDS.Face_s(faces.FindKey(1)))):
+            free += 1
+    out["free_edges"] = free
+
+    def maxtol(key, fn):
+        m = maps[key]
+        return max([fn(m.FindKey(i)) for i in range(1, m.Extent() + 1)] or [0.0])
+    out["max_tol_edge"] = maxtol("edges", lambda s: BRep_Tool.Tolerance_s(TopoDS.Edge_s(s)))
+    out["max_tol_vertex"] = maxtol("vertices", lambda s: BRep_Tool.Tolerance_s(TopoDS.Vertex_s(s)))
+    st = {}
+    fm = maps["faces"]
+    for i in range(1, fm.Extent() + 1):
+        t = name(BRepAdaptor_Surface(TopoDS.Face_s(fm.FindKey(i))).GetType(), "GeomAbs_")
+        st[t] = st.get(t, 0) + 1
+    out["surface_types"] = st
+    ct = {}
+    em = maps["edges"]
+    for i in range(1, em.Extent() + 1):
+        e = TopoDS.Edge_s(em.FindKey(i))
+        if BRep_Tool.Degenerated_s(e):
+            t = "Degenerated"
+        else:
+            t = name(BRepAdaptor_Curve(e).GetType(), "GeomAbs_")
+        ct[t] = ct.get(t, 0) + 1
+    out["curve_types"] = ct
+    vp = GProp_GProps()
+    BRepGProp.VolumeProperties_s(shape, vp)
+    c = vp.CentreOfMass()
+    out["volume"] = vp.Mass()
+    out["centroid"] = [c.X(), c.Y(), c.Z()]
+    sp = GProp_GProps()
+    BRepGProp.SurfaceProperties_s(shape, sp)
+    out["area"] = sp.Mass()
+    box = Bnd_Box()
+    BRepBndLib.AddOptimal_s(shape, box, False, False)
+    out["bbox"] = list(box.Get()) if not box.IsVoid() else None
+    return out
+
+
+def sew(shape, tol):
+    from OCP.BRepBuilderAPI import BRepBuilderAPI_Sewing, BRepBuilderAPI_MakeSolid
+    from OCP.TopAbs import TopAbs_SHELL
+    from OCP.TopExp import TopExp_Explorer
+    from OCP.TopoDS import TopoDS, TopoDS_Compound
+    from OCP.BRep import BRep_Builder, BRep_Tool
+    from OCP.ShapeFix import ShapeFix_Solid
+    s = BRepBuilderAPI_Sewing(tol)
+    s.Add(shape)
+    s.Perform()
+    sewed = s.SewedShape()
+    info = {"tolerance": tol, "free_edges": s.NbFreeEdges(), "multiple_edges": s.NbMultipleEdges()}
+    comp = TopoDS_Compound()
+    b = BRep_Builder()
+    b.MakeCompound(comp)
+    open_shells = 0
+    exp = TopExp_Explorer(sewed, TopAbs_SHELL)
+    while exp.More():
+        shell = TopoDS.Shell_s(exp.Current())
+        if BRep_Tool.IsClosed_s(shell):
+            ms = BRepBuilderAPI_MakeSolid(shell)
+            fix = ShapeFix_Solid(ms.Solid())
+            fix.Perform()
+            b.Add(comp, fix.Solid())
+        else:
+            open_shells += 1
+            b.Add(comp, shell)
+        exp.Next()
+    info["open_shells"] = open_shells
+    return info, comp
+
+
+def read(path):
+    ext = os.path.splitext(path)[1].lower()
+    from OCP.IFSelect import IFSelect_RetDone
+    res = {}
+    if ext in (".igs", ".iges"):
+        from OCP.IGESControl import IGESControl_Reader
+        rd = IGESControl_Reader()
+        st = rd.ReadFile(path)
+        if st != IFSelect_RetDone:
+            raise RuntimeError("ReadFile returned %s" % st)
+        model = rd.IGESModel()
+        gs = model.GlobalSection()
+        res["units"] = {"flag": gs.UnitFlag(), "name": gs.UnitName().ToCString(), "to_mm": gs.UnitValue()}
+        hist = {}
+        for i in range(1, model.NbEntities() + 1):
+            e = model.Entity(i)
+            k = "%d.%d" % (e.TypeNumber(), e.FormNumber())
+            hist[k] = hist.get(k, 0) + 1
+        res["entity_types"] = hist
+    else:
+        from OCP.STEPControl import STEPControl_Reader
+        from OCP.TColStd import TColStd_SequenceOfAsciiString
+        rd = STEPControl_Reader()
+        st = rd.ReadFile(path)
+        if st != IFSelect_RetDone:
+            raise RuntimeError("ReadFile returned %s" % st)
+        a, b, c = (TColStd_SequenceOfAsciiString() for _ in range(3))
+        rd.FileUnits(a, b, c)
+        res["units"] = {"length": [a.Value(i + 1).ToCString() for i in range(a.Size())],
+                        "angle": [b.Value(i + 1).ToCString() for i in range(b.Size())]}
+    res["roots"] = rd.NbRootsForTransfer()
+    res["load"] = checks(rd.WS().ModelCheckList())
+    rd.TransferRoots()
+    res["transfer"] = checks(rd.WS().TransferReader().LastCheckList())
+    return res, rd.OneShape()
+
+
+def main():
+    req = json.load(sys.stdin)
+    for item in req["files"]:
+        path = item["path"]
+        res = {"path": path, "ok": False}
+        try:
+            with CaptureFd1() as cap:
+                info, shape = read(path)
+                res["reader"] = info
+                if shape is None or shape.IsNull():
+                    raise RuntimeError("nothing transferred")
+                res.update(analyse(shape))
+                if item.get("sew"):
+                    sinfo, solid = sew(shape, item["sew"])
+                    s = analyse(solid)
+                    s["sewing"] = sinfo
+                    res["sewn"] = s
+            res["ok"] = True
+        except Exception as e:
+            res["error"] = "%s: %s" % (type(e).__name__, e)
+            res["traceback"] = traceback.format_exc(limit=4)
+        sys.stdout.write("RESULT " + json.dumps(res) + "\n")
+        sys.stdout.flush()
+    sys.stdout.write("DONE\n")
+
+
+if __name__ == "__main__":
+    main()
