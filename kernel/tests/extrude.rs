@@ -387,3 +387,87 @@ fn zero_length_segment_and_zero_length_extrude_are_errors() {
     let err = extrude_along("pad7", &p, DVec3::X, Extent::Distance(1.0), &tol()).unwrap_err();
     assert!(matches!(err, KernelError::Degenerate(_)));
 }
+
+#[test]
+fn extrude_fixtures_match_their_closed_forms() {
+    let cat = kernel::fixtures::catalogue().unwrap();
+    let genus = [("plate_holes_slot", 3), ("ellipse_extruded", 0), ("rounded_rect_symmetric", 0), ("box_mirrored", 0)];
+    for (name, g) in genus {
+        let fx = cat.iter().find(|f| f.name == name).unwrap_or_else(|| panic!("fixture {name} missing"));
+        assert_valid(&fx.body, g);
+        let m = props(&fx.body);
+        let size = fx.body.bbox().diagonal();
+        assert_rel(m.volume, fx.exact.volume, 1e-9, &format!("{name} volume"));
+        assert_rel(m.area, fx.exact.area, 1e-9, &format!("{name} area"));
+        assert_point(m.centroid, fx.exact.centroid, 1e-9 * size, &format!("{name} centroid"));
+    }
+}
+
+#[test]
+fn tilted_plane_and_two_arc_hole() {
+    // A hole made of two semicircles on a sketch plane that is not the world frame.
+    let plane =
+        kernel::math::Frame::from_z_x(DVec3::new(3.0, -1.0, 2.0), DVec3::new(-0.4, 0.7, 0.5), DVec3::Y).unwrap();
+    let hole = ProfileLoop {
+        segments: vec![arc_ccw("sk.h1", (4.0, 3.0), 1.5, 0.0, PI), arc_ccw("sk.h2", (4.0, 3.0), 1.5, PI, 2.0 * PI)],
+    };
+    let mut p = profile(rect_loop("sk", 0.0, 0.0, 8.0, 6.0), vec![hole]);
+    p.plane = plane;
+    let (b, _) = extrude("pad1", &p, Extent::Distance(2.0), &tol()).unwrap();
+    assert_eq!((b.face_count(), b.edge_count(), b.vertex_count()), (8, 18, 12));
+    assert_valid(&b, 1);
+    let m = props(&b);
+    assert_rel(m.volume, (48.0 - PI * 2.25) * 2.0, 1e-9, "volume");
+    let want = plane.to_world((4.0 * 48.0 - 4.0 * PI * 2.25) / (48.0 - PI * 2.25), 3.0, 1.0);
+    assert_point(m.centroid, want, 1e-9 * 10.0, "centroid");
+}
+
+#[test]
+fn spline_and_ellipse_defects() {
+    // A cubic B-spline with a loop in it crosses itself.
+    let v = glam::DVec2::new;
+    let looped = kernel::ops::ProfileSegment {
+        source: "sk.b1".into(),
+        curve: kernel::geom::Curve2::Nurbs(kernel::geom::nurbs::NurbsCurveG {
+            degree: 3,
+            knots: vec![0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0],
+            ctrl: vec![v(10.0, 5.0), v(-2.0, 12.0), v(12.0, 12.0), v(0.0, 5.0)],
+            weights: None,
+        }),
+        range: kernel::geom::Interval::new(0.0, 1.0),
+    };
+    let lp = ProfileLoop {
+        segments: vec![
+            line("sk.l1", (0.0, 0.0), (10.0, 0.0)),
+            line("sk.l2", (10.0, 0.0), (10.0, 5.0)),
+            looped,
+            line("sk.l3", (0.0, 5.0), (0.0, 0.0)),
+        ],
+    };
+    assert!(
+        matches!(defect(&profile(lp, vec![])), ProfileDefect::SelfIntersection { a, b, .. } if a == "sk.b1" && b == "sk.b1")
+    );
+    // An elliptic hole poking through the outer boundary (sampled ellipse/line).
+    let e = kernel::ops::ProfileSegment {
+        source: "sk.e1".into(),
+        curve: kernel::geom::Curve2::Ellipse {
+            center: v(5.0, 5.0),
+            x: glam::DVec2::X,
+            y: glam::DVec2::Y,
+            major: 6.0,
+            minor: 1.0,
+        },
+        range: kernel::geom::Interval::new(0.0, 2.0 * PI),
+    };
+    let p = profile(rect_loop("sk", 0.0, 0.0, 10.0, 10.0), vec![ProfileLoop { segments: vec![e] }]);
+    match defect(&p) {
+        ProfileDefect::SelfIntersection { a, b, at } => {
+            assert_eq!(b, "sk.e1");
+            assert!(a == "sk.l2" || a == "sk.l4", "{a}");
+            // On x = 0 or x = 10: (x - 5)^2 / 36 + (y - 5)^2 = 1.
+            let y = 5.0 + (1.0 - 25.0 / 36.0f64).sqrt();
+            assert!((at.y - y).abs() < 1e-7 || (at.y - (10.0 - y)).abs() < 1e-7, "{at}");
+        }
+        d => panic!("wrong defect {d:?}"),
+    }
+}
