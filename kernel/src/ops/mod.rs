@@ -8,6 +8,8 @@
 pub mod pcurve;
 pub mod profile;
 pub mod primitives;
+pub mod primitives_round;
+pub mod revolve;
 // extrude, profile validation, transforms (engineer: extrude)
 pub mod extrude;
 pub mod profile_check;
@@ -19,6 +21,8 @@ pub mod uv_map;
 
 pub use primitives::{make_box, make_cylinder};
 pub use profile::{Profile, ProfileLoop, ProfileSegment};
+pub use primitives_round::{make_cone, make_sphere, make_torus};
+pub use revolve::{revolve, Angle, Axis};
 pub use extrude::{extrude, extrude_along, Extent};
 pub use profile_check::{validate, ValidProfile};
 pub use transform::{mirror, rotate, transformed, translate};
