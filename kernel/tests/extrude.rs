@@ -471,3 +471,102 @@ fn spline_and_ellipse_defects() {
         d => panic!("wrong defect {d:?}"),
     }
 }
+
+#[test]
+fn full_circle_outer_is_a_cylinder_with_a_seam() {
+    let (r, h) = (2.5, 4.0);
+    let p = profile(circle("sk.c1", (1.0, 1.0), r), vec![]);
+    let (b, _) = extrude("pad1", &p, Extent::Distance(h), &tol()).unwrap();
+    assert_eq!((b.face_count(), b.edge_count(), b.vertex_count()), (3, 3, 2));
+    assert_valid(&b, 0);
+    let (f, s) = face(&b, "pad1.side(sk.c1)");
+    assert!(matches!(s, Surface::Cylinder(_)) && !b.topo.face(f).reversed);
+    // The seam: one edge used twice by the side loop.
+    let lp = b.topo.lp(b.topo.face(f).loops[0]);
+    let edges: Vec<_> = lp.coedges.iter().map(|&c| b.topo.coedge(c).edge).collect();
+    assert_eq!(edges.len(), 4);
+    assert_eq!(edges[1], edges[3]);
+    let m = props(&b);
+    assert_rel(m.volume, PI * r * r * h, 1e-9, "volume");
+    assert_rel(m.area, 2.0 * PI * r * (r + h), 1e-9, "area");
+}
+
+#[test]
+fn nearly_upright_direction_sweeps_cylinders() {
+    // A drift far below the tolerance over the extent counts as along the normal.
+    let p = profile(slot_loop("sk", (0.0, 0.0), 10.0, 3.0), vec![]);
+    let (b, _) = extrude_along("pad1", &p, DVec3::new(1e-12, 0.0, 1.0), Extent::Distance(5.0), &tol()).unwrap();
+    assert_valid(&b, 0);
+    assert!(matches!(face(&b, "pad1.side(sk.a1)").1, Surface::Cylinder(_)));
+    // A visible tilt gives an elliptic cylinder (Extrusion) with the Cavalieri volume.
+    let dir = DVec3::new(1e-3, 0.0, 1.0);
+    let (b, _) = extrude_along("pad1", &p, dir, Extent::Distance(5.0), &tol()).unwrap();
+    assert_valid(&b, 0);
+    assert!(matches!(face(&b, "pad1.side(sk.a1)").1, Surface::Extrusion(_)));
+    assert_rel(props(&b).volume, (60.0 + 9.0 * PI) * 5.0 * dir.normalize().z, 1e-9, "volume");
+}
+
+/// Shoelace area of a segment chain sampled with `n` points per segment, Richardson
+/// extrapolated (the polygon error is O(n^-2)): an independent check of curved areas.
+fn richardson_area(lp: &ProfileLoop, n: usize) -> f64 {
+    let shoelace = |n: usize| {
+        let mut pts = Vec::new();
+        for s in &lp.segments {
+            for i in 0..n {
+                pts.push(s.curve.point(s.range.lerp(i as f64 / n as f64)));
+            }
+        }
+        let mut a = 0.0;
+        for i in 0..pts.len() {
+            let (p, q) = (pts[i], pts[(i + 1) % pts.len()]);
+            a += 0.5 * (p.x * q.y - p.y * q.x);
+        }
+        a
+    };
+    (4.0 * shoelace(2 * n) - shoelace(n)) / 3.0
+}
+
+#[test]
+fn closed_bspline_loop() {
+    let v = glam::DVec2::new;
+    let ctrl = vec![v(0.0, 0.0), v(4.0, -2.0), v(8.0, 0.0), v(8.0, 6.0), v(0.0, 6.0), v(-2.0, 3.0), v(0.0, 0.0)];
+    let seg = kernel::ops::ProfileSegment {
+        source: "sk.b1".into(),
+        curve: kernel::geom::Curve2::Nurbs(kernel::geom::nurbs::NurbsCurveG {
+            degree: 3,
+            knots: vec![0.0, 0.0, 0.0, 0.0, 1.0, 2.0, 3.0, 4.0, 4.0, 4.0, 4.0],
+            ctrl,
+            weights: None,
+        }),
+        range: kernel::geom::Interval::new(0.0, 4.0),
+    };
+    let lp = ProfileLoop { segments: vec![seg] };
+    let area = richardson_area(&lp, 4000);
+    let valid = check_profile(&profile(lp.clone(), vec![]), &tol()).unwrap();
+    assert_rel(valid.area(), area, 1e-9, "Green area vs Richardson shoelace");
+    let (b, _) = extrude("pad1", &profile(lp, vec![]), Extent::Distance(3.0), &tol()).unwrap();
+    assert_eq!((b.face_count(), b.edge_count(), b.vertex_count()), (3, 3, 2));
+    assert_valid(&b, 0);
+    assert_rel(props(&b).volume, area * 3.0, 1e-9, "volume");
+}
+
+#[test]
+fn touching_loops_are_rejected() {
+    // A hole tangent to the outer boundary (touching at one point) is not a valid region.
+    let p = profile(rect_loop("sk", 0.0, 0.0, 10.0, 10.0), vec![circle("sk.c1", (5.0, 8.0), 2.0)]);
+    match defect(&p) {
+        ProfileDefect::SelfIntersection { a, b, at } => {
+            assert_eq!((a.as_str(), b.as_str()), ("sk.l3", "sk.c1"));
+            assert!(at.distance(glam::DVec2::new(5.0, 10.0)) < 1e-9, "{at}");
+        }
+        d => panic!("wrong defect {d:?}"),
+    }
+    // Two holes tangent to each other.
+    let p = profile(
+        rect_loop("sk", 0.0, 0.0, 10.0, 10.0),
+        vec![circle("sk.c1", (3.0, 5.0), 2.0), circle("sk.c2", (7.0, 5.0), 2.0)],
+    );
+    assert!(
+        matches!(defect(&p), ProfileDefect::SelfIntersection { a, b, at } if a == "sk.c1" && b == "sk.c2" && at.distance(glam::DVec2::new(5.0, 5.0)) < 1e-9)
+    );
+}

@@ -124,12 +124,14 @@ pub fn extrude_along(
     } else {
         dir
     };
+    // Along the plane normal when the sideways drift over the extent is within the linear
+    // tolerance: then sweep exactly along the normal, and arcs become cylinders.
+    let upright = d.cross(f.z).length() * start.abs().max(end.abs()) <= tol.linear;
+    let d = if upright { f.z } else { d };
     let (v0, v1, low_is_start) = if start < end { (start, end, true) } else { (end, start, false) };
     let cap_start = FaceName::new(feature, "cap_start");
     let cap_end = FaceName::new(feature, "cap_end");
     let (low_name, high_name) = if low_is_start { (cap_start, cap_end) } else { (cap_end, cap_start) };
-    // Straight up (within the angular tolerance): arcs become cylinders.
-    let upright = 1.0 - d.dot(f.z) <= tol.angular;
 
     let mut b = Body::new();
     let shell = b.topo.add_shell();
@@ -174,7 +176,7 @@ pub fn extrude_along(
             let name = FaceName::with_source(feature, "side", &seg.source).with_ordinal(*ord);
             *ord += 1;
             let (l_start, l_end) = (lateral[k], lateral[(k + 1) % n]);
-            let side = side_face(c, *r, d, v0, v1, upright)?;
+            let side = side_face(c, *r, d, upright)?;
             let pc = |e: EdgeId, b: &Body| match &side.surface {
                 Surface::Plane(pl) => b.edges[e.index()].curve.as_ref().map(|c| pcurve::on_plane(pl, c)),
                 _ => None,
@@ -253,7 +255,7 @@ struct Side {
     u_offset: f64,
 }
 
-fn side_face(c: &Curve, r: Interval, d: DVec3, _v0: f64, _v1: f64, upright: bool) -> Result<Side> {
+fn side_face(c: &Curve, r: Interval, d: DVec3, upright: bool) -> Result<Side> {
     match c {
         Curve::Line(l) => {
             let y = (d - l.dir * d.dot(l.dir))
