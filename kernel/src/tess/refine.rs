@@ -1,0 +1,269 @@
+//! Refinement of a face triangulation until every triangle follows the exact surface.
+//!
+//! A triangle fails when a point of it (its centroid, the midpoints of its interior edges) is
+//! farther than the chord tolerance from the surface, or when its normal differs from the
+//! surface normal at a corner or at the centroid by more than the angle tolerance. A failing
+//! triangle gets a new point at the midpoint of its longest interior edge (longest-edge
+//! bisection keeps angles bounded), or at its centroid when the longest edge is on the boundary.
+//!
+//! Boundary (constraint) edges are never split: they are shared with the neighbouring face,
+//! and splitting one side only would open the mesh. spade's own `refine` splits constraint
+//! edges, so we do not use it.
+
+use glam::{DVec2, DVec3};
+use spade::handles::FixedFaceHandle;
+use spade::{Point2, PositionInTriangulation, Triangulation};
+
+use super::edge_discretize::angle_between;
+use super::face_mesh::{Cdt, UvVertex, NO_ID};
+use super::grid::FaceMetric;
+use super::options::TessOptions;
+use crate::geom::Surface;
+
+/// Passes of evaluate-and-insert; each pass at least halves the failing triangles' longest
+/// edges, so 24 passes cover a size ratio of 2^24 between the grid and the finest triangle.
+const MAX_PASSES: usize = 24;
+/// Gauss-Newton steps when measuring the distance from a mesh point to the surface.
+const PROJECT_STEPS: usize = 4;
+/// New points closer than this fraction of the failing triangle's shortest edge to an existing
+/// point or to a boundary edge are not inserted (they would only make slivers).
+const MIN_GAP_REL: f64 = 1e-3;
+
+/// Why refinement stopped early.
+#[derive(Debug)]
+pub(crate) enum RefineError {
+    Budget,
+    NonFinite,
+    Insert(String),
+}
+
+/// Marks the triangles inside the face: a flood fill from the outer face that toggles
+/// inside/outside at every constraint (boundary) edge. Indexed by face handle index.
+pub(crate) fn classify(cdt: &Cdt) -> Vec<bool> {
+    let n = cdt.num_all_faces();
+    let mut state: Vec<u8> = vec![u8::MAX; n];
+    let mut stack: Vec<(FixedFaceHandle<spade::handles::InnerTag>, u8)> = Vec::new();
+    for f in cdt.inner_faces() {
+        for e in f.adjacent_edges() {
+            if e.rev().face().is_outer() {
+                let parity = u8::from(e.as_undirected().data().is_constraint_edge());
+                stack.push((f.fix(), parity));
+                break;
+            }
+        }
+    }
+    while let Some((f, parity)) = stack.pop() {
+        if state[f.index()] != u8::MAX {
+            continue;
+        }
+        state[f.index()] = parity;
+        for e in cdt.face(f).adjacent_edges() {
+            if let Some(g) = e.rev().face().as_inner() {
+                if state[g.fix().index()] == u8::MAX {
+                    let flip = u8::from(e.as_undirected().data().is_constraint_edge());
+                    stack.push((g.fix(), parity ^ flip));
+                }
+            }
+        }
+    }
+    state.iter().map(|&s| s == 1).collect()
+}
+
+/// The distance from `p` to `surface`, measured by Gauss-Newton from `uv`. It is the distance
+/// to an actual surface point, so it never underestimates the true distance.
+pub(crate) fn distance_near(surface: &Surface, p: DVec3, uv: DVec2) -> f64 {
+    let mut uv = uv;
+    let mut best = surface.point_uv(uv).distance(p);
+    for _ in 0..PROJECT_STEPS {
+        let d = surface.derivs(uv.x, uv.y);
+        let r = p - d.p;
+        let (a, b, c) = (d.du.dot(d.du), d.du.dot(d.dv), d.dv.dot(d.dv));
+        // A small ridge keeps the step finite at a pole, where Su vanishes.
+        let ridge = 1e-12 * (a + c);
+        let (a, c) = (a + ridge, c + ridge);
+        let det = a * c - b * b;
+        if !(det > 0.0) {
+            break;
+        }
+        let g = DVec2::new(r.dot(d.du), r.dot(d.dv));
+        let next = uv + DVec2::new(c * g.x - b * g.y, a * g.y - b * g.x) / det;
+        let dist = surface.point_uv(next).distance(p);
+        if !(dist < best) {
+            break;
+        }
+        best = dist;
+        uv = next;
+    }
+    best
+}
+
+/// One triangle's verdict.
+struct Verdict {
+    deviation: f64,
+    fails: bool,
+    /// Where to insert a point if it fails.
+    at: DVec2,
+}
+
+fn judge(
+    cdt: &Cdt,
+    f: FixedFaceHandle<spade::handles::InnerTag>,
+    surface: &Surface,
+    sign: f64,
+    opts: &TessOptions,
+) -> Option<Verdict> {
+    let face = cdt.face(f);
+    let vs: [UvVertex; 3] = face.vertices().map(|v| *v.data());
+    let same = |a: &UvVertex, b: &UvVertex| a.id != NO_ID && a.id == b.id;
+    if same(&vs[0], &vs[1]) || same(&vs[1], &vs[2]) || same(&vs[0], &vs[2]) {
+        return None; // collapses onto a pole
+    }
+    let [p0, p1, p2] = vs.map(|v| v.p3);
+    let c3 = (p0 + p1 + p2) / 3.0;
+    let cuv = (vs[0].uv + vs[1].uv + vs[2].uv) / 3.0;
+    let mut deviation = distance_near(surface, c3, cuv);
+    // Edge k joins corners k+1 and k+2 (spade's adjacent_edges order: edge k from vertex k).
+    let edges = face.adjacent_edges();
+    let mut longest: Option<(f64, DVec2)> = None;
+    let mut longest_any = 0.0f64;
+    for e in edges {
+        let [a, b] = [*e.from().data(), *e.to().data()];
+        let len = a.p3.distance(b.p3);
+        longest_any = longest_any.max(len);
+        if e.as_undirected().data().is_constraint_edge() {
+            continue;
+        }
+        let mid_uv = 0.5 * (a.uv + b.uv);
+        deviation = deviation.max(distance_near(surface, 0.5 * (a.p3 + b.p3), mid_uv));
+        if longest.is_none_or(|(l, _)| len > l) {
+            longest = Some((len, mid_uv));
+        }
+    }
+    let normal = sign * (p1 - p0).cross(p2 - p0).normalize_or_zero();
+    let mut turn = 0.0f64;
+    for uv in [vs[0].uv, vs[1].uv, vs[2].uv, cuv] {
+        turn = turn.max(angle_between(normal, sign * surface.normal(uv.x, uv.y)));
+    }
+    let fails = deviation > opts.chord_tol
+        || turn > opts.angle_tol
+        || opts.max_edge_len.is_some_and(|l| longest_any > l);
+    // Bisect the longest interior edge unless a boundary edge is longer still.
+    let at = match longest {
+        Some((l, m)) if l >= longest_any => m,
+        _ => cuv,
+    };
+    Some(Verdict {
+        deviation,
+        fails,
+        at,
+    })
+}
+
+/// Refines `cdt` in place; returns the largest deviation measured on the final triangles.
+pub(crate) fn refine(
+    cdt: &mut Cdt,
+    surface: &Surface,
+    reversed: bool,
+    metric: &FaceMetric,
+    opts: &TessOptions,
+    budget: usize,
+) -> Result<f64, RefineError> {
+    let sign = if reversed { -1.0 } else { 1.0 };
+    let mut pass = 0;
+    loop {
+        let inside = classify(cdt);
+        let mut max_dev = 0.0f64;
+        let mut wanted: Vec<(DVec2, f64)> = Vec::new();
+        for f in cdt.fixed_inner_faces() {
+            if !inside[f.index()] {
+                continue;
+            }
+            if let Some(v) = judge(cdt, f, surface, sign, opts) {
+                max_dev = max_dev.max(v.deviation);
+                if v.fails {
+                    let face = cdt.face(f);
+                    let shortest = face
+                        .adjacent_edges()
+                        .iter()
+                        .map(|e| e.length_2().sqrt())
+                        .fold(f64::INFINITY, f64::min);
+                    wanted.push((v.at, shortest));
+                }
+            }
+        }
+        if wanted.is_empty() || pass == MAX_PASSES {
+            return Ok(max_dev);
+        }
+        pass += 1;
+        // Shared longest edges give the same midpoint twice: insert it once.
+        wanted.sort_by(|a, b| a.0.x.total_cmp(&b.0.x).then(a.0.y.total_cmp(&b.0.y)));
+        wanted.dedup_by(|a, b| a.0 == b.0);
+        let mut inserted = 0usize;
+        for (uv, shortest) in wanted {
+            let q = metric.to_plane(uv);
+            let pos = Point2::new(q.x, q.y);
+            let gap = MIN_GAP_REL * shortest;
+            match cdt.locate(pos) {
+                PositionInTriangulation::OnFace(fh) => {
+                    let face = cdt.face(fh);
+                    let near = face.vertices().iter().any(|v| {
+                        let p = v.position();
+                        DVec2::new(p.x, p.y).distance(q) < gap
+                    }) || face.adjacent_edges().iter().any(|e| {
+                        let [a, b] = e.positions().map(|p| DVec2::new(p.x, p.y));
+                        e.as_undirected().data().is_constraint_edge()
+                            && super::face_mesh::segment_distance(q, a, b) < gap
+                    });
+                    if near {
+                        continue;
+                    }
+                }
+                PositionInTriangulation::OnEdge(e) => {
+                    if cdt.is_constraint_edge(e.as_undirected()) {
+                        continue;
+                    }
+                }
+                _ => continue,
+            }
+            let p3 = surface.point_uv(uv);
+            if !p3.is_finite() {
+                return Err(RefineError::NonFinite);
+            }
+            cdt.insert(UvVertex {
+                pos,
+                uv,
+                p3,
+                id: NO_ID,
+            })
+            .map_err(|e| RefineError::Insert(format!("{e:?}")))?;
+            inserted += 1;
+        }
+        if cdt.num_vertices() > budget {
+            return Err(RefineError::Budget);
+        }
+        if inserted == 0 {
+            return Ok(max_dev);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::Sphere;
+    use crate::math::Frame;
+
+    #[test]
+    fn distance_near_matches_the_closed_form_on_a_sphere() {
+        let s = Surface::Sphere(Sphere {
+            frame: Frame::WORLD,
+            radius: 5.0,
+        });
+        // A point 0.3 mm inside the sphere, seeded from a wrong (u, v) nearby.
+        let dir = DVec3::new(1.0, 2.0, 2.0) / 3.0;
+        let p = dir * 4.7;
+        let seed = s.invert(dir * 5.0) + DVec2::new(0.05, -0.04);
+        let d = distance_near(&s, p, seed);
+        assert!((d - 0.3).abs() < 1e-9, "{d}");
+    }
+}
