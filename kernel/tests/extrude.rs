@@ -570,3 +570,53 @@ fn touching_loops_are_rejected() {
         matches!(defect(&p), ProfileDefect::SelfIntersection { a, b, at } if a == "sk.c1" && b == "sk.c2" && at.distance(glam::DVec2::new(5.0, 5.0)) < 1e-9)
     );
 }
+
+mod laws {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn frame(o: (f64, f64, f64), theta: f64, phi: f64, spin: f64) -> kernel::math::Frame {
+        let z = DVec3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos());
+        let x = kernel::math::any_perpendicular(z);
+        let y = z.cross(x);
+        kernel::math::Frame::from_z_x(DVec3::new(o.0, o.1, o.2), z, x * spin.cos() + y * spin.sin()).unwrap()
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+        /// Random plates with k round holes on random planes and extents: valid, exact volume
+        /// and centroid, and the same names as a reference plate with the same structure.
+        #[test]
+        fn random_plates(w in 5.0..100.0f64, h in 5.0..100.0f64, k in 0usize..4, rf in 0.1..0.4f64,
+                         o in (-50.0..50.0f64, -50.0..50.0f64, -50.0..50.0f64),
+                         theta in 0.0..3.1f64, phi in 0.0..6.28f64, spin in 0.0..6.28f64,
+                         kind in 0usize..3, d in 0.5..30.0f64, back in 0.1..10.0f64) {
+            let cell = w / k.max(1) as f64;
+            let r = rf * cell.min(h);
+            let centres: Vec<(f64, f64)> = (0..k).map(|i| ((i as f64 + 0.5) * cell, 0.5 * h)).collect();
+            let holes = |r: f64, cs: &[(f64, f64)]| cs.iter().enumerate().map(|(i, &c)| circle(&format!("sk.c{i}"), c, r)).collect::<Vec<_>>();
+            let mut p = profile(rect_loop("sk", 0.0, 0.0, w, h), holes(r, &centres));
+            let fr = frame(o, theta, phi, spin);
+            p.plane = fr;
+            let (ext, lo, hi) = match kind {
+                0 => (Extent::Distance(-d), -d, 0.0),
+                1 => (Extent::Symmetric(d), -0.5 * d, 0.5 * d),
+                _ => (Extent::TwoSided { forward: d, backward: back }, -back, d),
+            };
+            let (b, _) = extrude("pad1", &p, ext, &tol()).unwrap();
+            assert_valid(&b, k as i64);
+            let a_hole = PI * r * r;
+            let area = w * h - k as f64 * a_hole;
+            let cx = (0.5 * w * w * h - a_hole * centres.iter().map(|c| c.0).sum::<f64>()) / area;
+            let m = props(&b);
+            assert_rel(m.volume, area * (hi - lo), 1e-9, "volume");
+            assert_point(m.centroid, fr.to_world(cx, 0.5 * h, 0.5 * (lo + hi)), 1e-9 * (w + h + d + back), "centroid");
+            // Stable names: a reference with other dimensions and the same structure.
+            let rc: Vec<(f64, f64)> = (0..k).map(|i| (10.0 * i as f64 + 5.0, 5.0)).collect();
+            let q = profile(rect_loop("sk", 0.0, 0.0, 10.0 * k.max(1) as f64, 10.0), holes(2.0, &rc));
+            let (reference, _) = extrude("pad1", &q, Extent::Distance(1.0), &tol()).unwrap();
+            prop_assert_eq!(name_set(&b), name_set(&reference));
+        }
+    }
+}

@@ -156,3 +156,32 @@ fn scaling_and_shear_are_rejected() {
     // A rotation built in floating point is accepted.
     assert!(transformed(&b, &DAffine3::from_rotation_z(1.234), &tol()).is_ok());
 }
+
+mod laws {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
+
+        /// Random rigid motions and mirrors: valid, names kept, volume kept, the centroid moves
+        /// like a point.
+        #[test]
+        fn random_motions(ax in (-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64), angle in -6.3..6.3f64,
+                          t in (-100.0..100.0f64, -100.0..100.0f64, -100.0..100.0f64), mirrored in any::<bool>()) {
+            let axis = DVec3::new(ax.0, ax.1, ax.2);
+            prop_assume!(axis.length() > 0.1);
+            let (b, vol) = part();
+            let mut m = DAffine3::from_translation(DVec3::new(t.0, t.1, t.2)) * DAffine3::from_axis_angle(axis.normalize(), angle);
+            if mirrored {
+                m = m * mirror_map(&Plane { frame: Frame::from_z(DVec3::new(1.0, 2.0, 3.0), axis).unwrap() });
+            }
+            let moved = transformed(&b, &m, &tol()).unwrap();
+            assert_valid(&moved, 4);
+            prop_assert_eq!(&moved.names, &b.names);
+            let (p0, p1) = (props(&b), props(&moved));
+            assert_rel(p1.volume, vol, 1e-9, "volume");
+            assert_point(p1.centroid, m.transform_point3(p0.centroid), 1e-9 * 200.0, "centroid");
+        }
+    }
+}
