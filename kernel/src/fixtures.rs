@@ -59,6 +59,7 @@ pub fn catalogue() -> Result<Vec<Fixture>, crate::KernelError> {
         },
     });
     extrude_fixtures(&tol, &mut out)?;
+    revolve_fixtures(&tol, &mut out)?;
     Ok(out)
 }
 
@@ -185,3 +186,139 @@ fn extrude_fixtures(tol: &Tolerance, out: &mut Vec<Fixture>) -> Result<(), crate
     Ok(())
 }
 // ---- end of extrude and transform fixtures ----
+
+// ---- round primitive and revolve fixtures (engineer: revolve) ----
+
+/// Exact properties of a polygon in the meridian half-plane `(rho, h)` of frame `g` (axis
+/// `g.z`, sweep from `g.x` towards `g.y`) revolved by `a` radians, by Pappus and Guldinus:
+/// `V = a ∫∫ rho dA`, lateral area = sum of edge length x mid radius x `a` (plus the two caps
+/// for a partial turn), centroid `(∫∫rho² dA sin a, ∫∫rho² dA (1 - cos a), a ∫∫rho h dA) / V`
+/// (zero off-axis components for a full turn). Area integrals by the polygon vertex formulas.
+fn pappus_polygon(g: &Frame, pts: &[(f64, f64)], a: f64) -> Exact {
+    let n = pts.len();
+    let (mut area, mut i_rho, mut i_rho2, mut i_rho_h, mut lateral) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for i in 0..n {
+        let (x0, y0) = pts[i];
+        let (x1, y1) = pts[(i + 1) % n];
+        let c = x0 * y1 - x1 * y0;
+        area += c / 2.0;
+        i_rho += c * (x0 + x1) / 6.0;
+        i_rho2 += c * (x0 * x0 + x0 * x1 + x1 * x1) / 12.0;
+        i_rho_h += c * (x0 * y1 + 2.0 * x0 * y0 + 2.0 * x1 * y1 + x1 * y0) / 24.0;
+        lateral += (x1 - x0).hypot(y1 - y0) * 0.5 * (x0 + x1) * a;
+    }
+    let full = (a - std::f64::consts::TAU).abs() < 1e-15;
+    let volume = i_rho * a;
+    let local = if full {
+        DVec3::new(0.0, 0.0, i_rho_h * a / volume)
+    } else {
+        DVec3::new(i_rho2 * a.sin() / volume, i_rho2 * (1.0 - a.cos()) / volume, i_rho_h * a / volume)
+    };
+    let caps = if full { 0.0 } else { 2.0 * area };
+    Exact { volume, area: lateral + caps, centroid: g.to_world(local.x, local.y, local.z) }
+}
+
+/// A counter-clockwise polygon in the meridian half-plane of `g` as a profile on the plane
+/// `(g.x, g.z)`, with segment sources `{id}.l1`, `{id}.l2`, ...
+fn meridian_polygon(id: &str, g: &Frame, pts: &[(f64, f64)]) -> crate::ops::Profile {
+    use crate::geom::{Curve2, Interval};
+    use crate::ops::{Profile, ProfileLoop, ProfileSegment};
+    use glam::DVec2;
+    let n = pts.len();
+    let segments = (0..n)
+        .map(|i| {
+            let a = DVec2::new(pts[i].0, pts[i].1);
+            let b = DVec2::new(pts[(i + 1) % n].0, pts[(i + 1) % n].1);
+            ProfileSegment { source: format!("{id}.l{}", i + 1), curve: Curve2::line(a, b - a), range: Interval::new(0.0, 1.0) }
+        })
+        .collect();
+    let plane = Frame { origin: g.origin, x: g.x, y: g.z, z: g.x.cross(g.z) };
+    Profile { id: id.into(), plane, outer: ProfileLoop { segments }, holes: vec![] }
+}
+
+/// Cone frustum, cone with apex, sphere, torus (closed forms), a 120-degree revolve of a
+/// rectangle and a full revolve of a flange half-section (bore, plate, raised hub with a
+/// chamfer), both by Pappus/Guldinus.
+fn revolve_fixtures(tol: &Tolerance, out: &mut Vec<Fixture>) -> Result<(), crate::KernelError> {
+    use crate::ops::{Angle, Axis};
+    let bad_frame = || crate::KernelError::Internal("fixture frame".into());
+    let tilted = Frame::from_z_x(DVec3::new(-3.0, 1.0, 2.0), DVec3::new(0.2, -1.0, 0.6), DVec3::new(1.0, 0.3, 0.0))
+        .ok_or_else(bad_frame)?;
+
+    let (r1, r2, h): (f64, f64, f64) = (5.0, 2.0, 7.0);
+    let slant = (h * h + (r1 - r2) * (r1 - r2)).sqrt();
+    let zc = h * (r1 * r1 + 2.0 * r1 * r2 + 3.0 * r2 * r2) / (4.0 * (r1 * r1 + r1 * r2 + r2 * r2));
+    out.push(Fixture {
+        name: "cone_frustum",
+        body: ops::make_cone("cone1", tilted, r1, r2, h, tol)?.0,
+        exact: Exact {
+            volume: PI * h * (r1 * r1 + r1 * r2 + r2 * r2) / 3.0,
+            area: PI * (r1 + r2) * slant + PI * (r1 * r1 + r2 * r2),
+            centroid: tilted.origin + tilted.z * zc,
+        },
+    });
+
+    let (r, h): (f64, f64) = (3.0, 8.0);
+    out.push(Fixture {
+        name: "cone_apex",
+        body: ops::make_cone("cone2", Frame::WORLD, r, 0.0, h, tol)?.0,
+        exact: Exact {
+            volume: PI * r * r * h / 3.0,
+            area: PI * r * r + PI * r * (r * r + h * h).sqrt(),
+            centroid: DVec3::new(0.0, 0.0, h / 4.0),
+        },
+    });
+
+    let r = 4.25;
+    let centre = Frame { origin: DVec3::new(2.0, -1.0, 3.0), ..Frame::WORLD };
+    out.push(Fixture {
+        name: "sphere",
+        body: ops::make_sphere("sph1", centre, r, tol)?.0,
+        exact: Exact { volume: 4.0 / 3.0 * PI * r * r * r, area: 4.0 * PI * r * r, centroid: centre.origin },
+    });
+
+    let (big, small) = (7.0, 2.0);
+    out.push(Fixture {
+        name: "torus",
+        body: ops::make_torus("tor1", tilted, big, small, tol)?.0,
+        exact: Exact {
+            volume: 2.0 * PI * PI * big * small * small,
+            area: 4.0 * PI * PI * big * small,
+            centroid: tilted.origin,
+        },
+    });
+
+    // A rectangle [2, 5] x [1, 4] revolved by 120 degrees about the world z axis through
+    // (1, 2, -3).
+    let g = Frame { origin: DVec3::new(1.0, 2.0, -3.0), ..Frame::WORLD };
+    let rect = [(2.0, 1.0), (5.0, 1.0), (5.0, 4.0), (2.0, 4.0)];
+    let a = 120f64.to_radians();
+    let profile = meridian_polygon("sk_rev1", &g, &rect);
+    out.push(Fixture {
+        name: "revolve_rect_120",
+        body: ops::revolve("rev1", &profile, Axis { origin: g.origin, dir: g.z }, Angle::Partial(a), tol)?.0,
+        exact: pappus_polygon(&g, &rect, a),
+    });
+
+    // Flange half-section: bore 10, plate radius 40 x 6 thick, hub radius 20 rising 12 above
+    // the plate with a 2 mm 45-degree chamfer on its top outer edge.
+    let (bore, plate_r, plate_t, hub_r, hub_h, ch) = (10.0, 40.0, 6.0, 20.0, 12.0, 2.0);
+    let top = plate_t + hub_h;
+    let flange = [
+        (bore, 0.0),
+        (plate_r, 0.0),
+        (plate_r, plate_t),
+        (hub_r, plate_t),
+        (hub_r, top - ch),
+        (hub_r - ch, top),
+        (bore, top),
+    ];
+    let profile = meridian_polygon("sk_rev2", &tilted, &flange);
+    out.push(Fixture {
+        name: "revolve_flange",
+        body: ops::revolve("rev2", &profile, Axis { origin: tilted.origin, dir: tilted.z }, Angle::Full, tol)?.0,
+        exact: pappus_polygon(&tilted, &flange, std::f64::consts::TAU),
+    });
+    Ok(())
+}
+// ---- end of round primitive and revolve fixtures ----
