@@ -1,1 +1,60 @@
-//! recad sketch crate (being written).
+//! # recad sketch: constrained 2D sketches
+//!
+//! Data flow:
+//!
+//! ```text
+//! Sketch { entities, constraints }   (spec: serde structs the model file maps onto)
+//!   └─ system    validate, lay out unknowns, build equations (equations: residual formulas)
+//!   └─ solve     continuation from the previous solution + damped Newton (newton) with
+//!                orientation checks at every step, then rank analysis (rank): DOF, redundant
+//!                and conflicting constraints, free directions of under-constrained entities
+//!   └─ Solution  solved entities (same spec shape), status, dof, diagnostics
+//!        └─ profile  closed loops -> oriented regions of kernel 2D curves
+//!        └─ svg / report   drawing with dimensions; the `--report` JSON entry
+//! ```
+//!
+//! The invariant: a solve never returns a mirrored solution silently; it returns
+//! [`SolveError::OrientationChange`] instead. Units are mm and radians.
+//!
+//! # Example
+//! ```
+//! use sketch::{solve, Sketch, SolveOptions};
+//! let s: Sketch = serde_json::from_str(r#"{
+//!   "entities": [{"id": "l1", "kind": "line", "start": [0, 0], "end": [9, 1]}],
+//!   "constraints": [
+//!     {"id": "f", "type": "fix", "point": "l1.start", "at": [0, 0]},
+//!     {"id": "h", "type": "horizontal", "line": "l1"},
+//!     {"id": "d", "type": "length", "entity": "l1", "value": 10}
+//!   ]}"#).unwrap();
+//! let sol = solve(&s, &SolveOptions::default()).unwrap();
+//! assert_eq!(sol.dof, 0);
+//! ```
+
+pub mod bspline;
+pub mod dual;
+mod equations;
+pub mod error;
+mod newton;
+pub mod profile;
+mod rank;
+pub mod refs;
+pub mod report;
+pub mod solve;
+pub mod spec;
+pub mod svg;
+mod system;
+
+pub use error::{ConstraintResidual, FlipKind, ProfileError, SketchError, SolveError};
+pub use profile::{profile, Profile, ProfileEdge, ProfileLoop, ProfileOptions, Region};
+pub use report::SketchReport;
+pub use solve::{solve, Diagnostic, Measurement, Solution, SolveOptions, Status};
+pub use spec::{ConstraintKind, ConstraintSpec, EntitySpec, Geometry, Sketch};
+pub use svg::to_svg;
+
+/// Validates a sketch without solving it (unknown ids, wrong entity kinds, bad values).
+///
+/// # Errors
+/// The first [`SketchError`] found, in declaration order.
+pub fn validate(sketch: &Sketch) -> Result<(), SketchError> {
+    system::System::compile(sketch).map(|_| ())
+}

@@ -1,0 +1,525 @@
+//! The public solve: continuation from the previous solution, orientation checks at every
+//! step, then rank analysis for DOF and diagnostics.
+//!
+//! Flip prevention, in three layers:
+//! 1. the equations keep orientation (signed distances and angles, kept tangency sides);
+//! 2. large dimension changes are split into continuation steps: every dimensional target
+//!    moves from the value measured on the starting geometry to the requested value, at most
+//!    [`SolveOptions::max_step_fraction`] of the sketch size (or
+//!    [`SolveOptions::max_angle_step`]) per step, each step solved by damped Newton from the
+//!    previous one, and a step that fails is halved;
+//! 3. after every step the orientation-carrying quantities are compared with the previous
+//!    step (line directions, arc sweeps, radii, parallel/perpendicular senses, the winding of
+//!    every closed profile loop). A change that persists at the smallest step is reported as
+//!    [`SolveError::OrientationChange`], never returned as a mirrored solution.
+
+use std::collections::BTreeMap;
+use std::f64::consts::{PI, TAU};
+
+use serde::Serialize;
+
+use crate::equations::measure;
+use crate::error::{ConstraintResidual, FlipKind, SolveError};
+use crate::newton::{self, Columns, NewtonParams};
+use crate::profile;
+use crate::rank;
+use crate::spec::{EntitySpec, Geometry, Sketch};
+use crate::system::{Kind, System};
+
+/// Solver settings. Every default is documented with its unit.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, serde::Deserialize)]
+pub struct SolveOptions {
+    /// Largest residual accepted as solved (mm for lengths; dimensionless for normalised
+    /// direction equations; radians for angles). Default 1e-11.
+    pub tolerance: f64,
+    /// Newton iterations per continuation step. Default 50.
+    pub max_iterations: usize,
+    /// Largest change of a length target per continuation step, as a fraction of the sketch
+    /// size (bounding-box diagonal, at least 1 mm). Default 0.25.
+    pub max_step_fraction: f64,
+    /// Largest change of an angle target per continuation step (rad). Default 0.25.
+    pub max_angle_step: f64,
+    /// How many times a failing continuation step may be halved. Default 10.
+    pub max_halvings: usize,
+    /// Distance at which two curve ends count as joined, for the profile-winding check (mm).
+    /// Default 1e-7 (the kernel's linear tolerance).
+    pub join_tolerance: f64,
+    /// Run the rank analysis (DOF, redundancy, free directions). Default true.
+    pub analyse: bool,
+}
+
+impl Default for SolveOptions {
+    fn default() -> Self {
+        SolveOptions {
+            tolerance: 1e-11,
+            max_iterations: 50,
+            max_step_fraction: 0.25,
+            max_angle_step: 0.25,
+            max_halvings: 10,
+            join_tolerance: kernel::Tolerance::default().linear,
+            analyse: true,
+        }
+    }
+}
+
+/// How well the sketch is constrained.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// No degree of freedom left, no redundant constraint.
+    WellConstrained,
+    /// Some entities can still move (see the diagnostics).
+    UnderConstrained,
+    /// Some constraints are redundant but consistent (see the diagnostics); `dof` may be > 0.
+    Redundant,
+    /// The rank analysis was not run ([`SolveOptions::analyse`] false).
+    NotAnalysed,
+}
+
+/// One finding of the analysis, naming constraint and entity ids.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Diagnostic {
+    /// `constraint` is implied by `redundant_with` (it is satisfied, but removing it changes
+    /// nothing).
+    Redundant {
+        constraint: String,
+        redundant_with: Vec<String>,
+    },
+    /// `entity` can still move with `free_dof` degrees of freedom, along `directions` (unit
+    /// vectors over its parameter names, e.g. `{"l1.x2": 1.0}`).
+    UnderConstrained {
+        entity: String,
+        free_dof: usize,
+        directions: Vec<BTreeMap<String, f64>>,
+    },
+}
+
+/// A reference (non-driving) constraint's measured value.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Measurement {
+    pub constraint: String,
+    pub value: f64,
+}
+
+/// A solved sketch.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Solution {
+    pub status: Status,
+    /// Degrees of freedom left: unknowns minus the Jacobian's rank (0 when not analysed).
+    pub dof: usize,
+    pub diagnostics: Vec<Diagnostic>,
+    /// The entities with solved coordinates (feed back with [`Sketch::with_entities`]).
+    pub entities: Vec<EntitySpec>,
+    pub measurements: Vec<Measurement>,
+    /// Continuation steps taken and Newton iterations in total.
+    pub steps: usize,
+    pub iterations: usize,
+}
+
+/// Bounding-box diagonal of the sketch, at least 1 mm (the length scale of step limits).
+fn sketch_size(entities: &[EntitySpec]) -> f64 {
+    let mut lo = [f64::INFINITY; 2];
+    let mut hi = [f64::NEG_INFINITY; 2];
+    let mut add = |p: [f64; 2], r: f64| {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k] - r);
+            hi[k] = hi[k].max(p[k] + r);
+        }
+    };
+    for e in entities {
+        match &e.geometry {
+            Geometry::Point { at } => add(*at, 0.0),
+            Geometry::Line { start, end } => {
+                add(*start, 0.0);
+                add(*end, 0.0);
+            }
+            Geometry::Circle { center, radius } | Geometry::Arc { center, radius, .. } => add(*center, *radius),
+            Geometry::Ellipse { center, major, .. } | Geometry::EllipticArc { center, major, .. } => {
+                add(*center, *major)
+            }
+            Geometry::Bspline { points } => points.iter().for_each(|p| add(*p, 0.0)),
+        }
+    }
+    let d = ((hi[0] - lo[0]).powi(2) + (hi[1] - lo[1]).powi(2)).sqrt();
+    if d.is_finite() {
+        d.max(1.0)
+    } else {
+        1.0
+    }
+}
+
+/// Wraps an angle difference into `(-pi, pi]`.
+fn wrap_pi(a: f64) -> f64 {
+    let r = (a + PI).rem_euclid(TAU) - PI;
+    if r == -PI {
+        PI
+    } else {
+        r
+    }
+}
+
+/// Orientation checks between two consecutive accepted states.
+struct Guard {
+    loops: Vec<profile::LoopRef>,
+    loop_signs: Vec<f64>,
+    min_len: f64,
+}
+
+impl Guard {
+    fn new(sys: &System, sketch: &Sketch, params: &[f64], opts: &SolveOptions, scale: f64) -> Guard {
+        let specs = sys.entity_specs(sketch, params);
+        let loops = profile::trace_loops(&specs, opts.join_tolerance).unwrap_or_default();
+        let loop_signs = loops.iter().map(|l| profile::loop_area(&specs, l).signum()).collect();
+        Guard {
+            loops,
+            loop_signs,
+            min_len: 1e-9 * scale,
+        }
+    }
+
+    /// The first orientation change from `prev` to `next`, if any.
+    fn check(&self, sys: &System, sketch: &Sketch, prev: &[f64], next: &[f64]) -> Option<(String, FlipKind)> {
+        for e in &sys.entities {
+            let (p, q) = (&prev[e.off..e.off + e.len], &next[e.off..e.off + e.len]);
+            let flip = match e.kind {
+                Kind::Line => {
+                    let (d0, d1) = ([p[2] - p[0], p[3] - p[1]], [q[2] - q[0], q[3] - q[1]]);
+                    let len = d1[0].hypot(d1[1]);
+                    (d0[0] * d1[0] + d0[1] * d1[1] <= 0.0 || len <= self.min_len).then_some(FlipKind::LineReversed)
+                }
+                Kind::Circle => (q[2] <= 0.0).then_some(FlipKind::RadiusCollapsed),
+                Kind::Arc => {
+                    if q[2] <= 0.0 {
+                        Some(FlipKind::RadiusCollapsed)
+                    } else {
+                        let s = q[4] - q[3];
+                        (s <= 0.0 || s >= TAU).then_some(FlipKind::ArcSweep)
+                    }
+                }
+                Kind::Ellipse => (q[2] <= 0.0 || q[3] <= 0.0).then_some(FlipKind::RadiusCollapsed),
+                Kind::EllipticArc => {
+                    if q[2] <= 0.0 || q[3] <= 0.0 {
+                        Some(FlipKind::RadiusCollapsed)
+                    } else {
+                        let s = q[6] - q[5];
+                        (s <= 0.0 || s >= TAU).then_some(FlipKind::ArcSweep)
+                    }
+                }
+                Kind::Point | Kind::Bspline(_) => None,
+            };
+            if let Some(k) = flip {
+                return Some((e.id.clone(), k));
+            }
+        }
+        for (ci, form, positive, kind) in &sys.senses {
+            let eq = sys.eqs.iter().find(|e| e.constraint == *ci);
+            if let Some(eq) = eq {
+                let m = measure(form, &System::eq_values(eq, next));
+                if (m >= 0.0) != *positive && m.abs() > 1e-12 {
+                    return Some((sys.constraint_ids[*ci].clone(), *kind));
+                }
+            }
+        }
+        if !self.loops.is_empty() {
+            let specs = sys.entity_specs(sketch, next);
+            for (l, s) in self.loops.iter().zip(&self.loop_signs) {
+                if profile::loop_area(&specs, l).signum() != *s {
+                    let ids: Vec<&str> = l.edges.iter().map(|(i, _)| sys.entities[*i].id.as_str()).collect();
+                    return Some((ids.join("+"), FlipKind::ProfileWinding));
+                }
+            }
+        }
+        let _ = prev;
+        None
+    }
+}
+
+/// Residual per constraint (largest of its equations), unsatisfied ones only, largest first.
+fn constraint_residuals(sys: &System, f: &[f64], tol: f64) -> Vec<ConstraintResidual> {
+    let mut per: BTreeMap<usize, f64> = BTreeMap::new();
+    for (eq, r) in sys.eqs.iter().zip(f) {
+        let e = per.entry(eq.constraint).or_insert(0.0);
+        *e = e.max(r.abs());
+    }
+    let mut out: Vec<ConstraintResidual> = per
+        .into_iter()
+        .filter(|(_, r)| *r > tol)
+        .map(|(c, r)| ConstraintResidual {
+            constraint: sys.constraint_ids[c].clone(),
+            residual: r,
+        })
+        .collect();
+    out.sort_by(|a, b| b.residual.total_cmp(&a.residual));
+    out
+}
+
+/// Solves a sketch from its current coordinates.
+///
+/// # Errors
+/// [`SolveError::Input`] for invalid input, [`SolveError::Conflicting`] when constraints
+/// contradict each other, [`SolveError::OrientationChange`] when the requested change would
+/// mirror part of the sketch or change its topology, [`SolveError::DidNotConverge`] otherwise.
+pub fn solve(sketch: &Sketch, opts: &SolveOptions) -> Result<Solution, SolveError> {
+    let sys = System::compile(sketch)?;
+    let cols = Columns::new(&sys);
+    let x0 = sys.params.clone();
+    let scale = sketch_size(&sketch.entities);
+    let np = NewtonParams {
+        tol: opts.tolerance,
+        max_iter: opts.max_iterations,
+    };
+
+    // Continuation targets: dimensional ones move from the measured value to the requested one.
+    let start: Vec<f64> = sys
+        .eqs
+        .iter()
+        .map(|eq| {
+            if eq.dimensional {
+                measure(&eq.form, &System::eq_values(eq, &x0))
+            } else {
+                eq.target
+            }
+        })
+        .collect();
+    let delta: Vec<f64> = sys
+        .eqs
+        .iter()
+        .zip(&start)
+        .map(|(eq, s)| {
+            if eq.angular {
+                wrap_pi(eq.target - s)
+            } else {
+                eq.target - s
+            }
+        })
+        .collect();
+    let mut n_steps = 1usize;
+    for (eq, d) in sys.eqs.iter().zip(&delta) {
+        let limit = if eq.angular {
+            opts.max_angle_step
+        } else {
+            opts.max_step_fraction * scale
+        };
+        let k = (d.abs() / limit).ceil();
+        if k.is_finite() {
+            n_steps = n_steps.max(k as usize);
+        }
+    }
+    let targets_at = |s: f64| -> Vec<f64> {
+        sys.eqs
+            .iter()
+            .zip(start.iter().zip(&delta))
+            .map(|(eq, (st, d))| {
+                if eq.dimensional {
+                    if s >= 1.0 {
+                        st + d
+                    } else {
+                        st + s * d
+                    }
+                } else {
+                    eq.target
+                }
+            })
+            .collect()
+    };
+
+    let guard = Guard::new(&sys, sketch, &x0, opts, scale);
+    let base = 1.0 / n_steps as f64;
+    let min_ds = base / f64::powi(2.0, opts.max_halvings as i32);
+    let (mut s, mut ds) = (0.0f64, base);
+    let mut x = x0.clone();
+    let (mut steps, mut iterations) = (0usize, 0usize);
+    let mut last_flip: Option<(String, FlipKind)> = None;
+    while s < 1.0 {
+        let s_try = if s + ds >= 1.0 - 1e-12 { 1.0 } else { s + ds };
+        let mut trial = x.clone();
+        let r = newton::solve(&sys, &cols, &mut trial, &targets_at(s_try), np);
+        iterations += r.iterations;
+        let flip = if r.converged {
+            guard.check(&sys, sketch, &x, &trial)
+        } else {
+            None
+        };
+        if r.converged && flip.is_none() {
+            x = trial;
+            s = s_try;
+            steps += 1;
+            ds = (ds * 2.0).min(base);
+            continue;
+        }
+        if flip.is_some() {
+            last_flip = flip;
+        }
+        if ds <= min_ds {
+            if let Some((item, kind)) = last_flip {
+                return Err(SolveError::OrientationChange {
+                    item,
+                    kind,
+                    at_fraction: s,
+                });
+            }
+            return Err(diagnose_failure(
+                &sys,
+                &cols,
+                &x0,
+                &targets_at(1.0),
+                np,
+                opts,
+                s,
+                iterations,
+            ));
+        }
+        ds *= 0.5;
+    }
+
+    let final_targets = targets_at(1.0);
+    let mut diagnostics = Vec::new();
+    let (status, dof) = if opts.analyse {
+        let ev = newton::evaluate(&sys, &cols, &x, &final_targets);
+        let rk = rank::analyse(&ev.jac);
+        let dof = cols.n() - rk.rank;
+        let mut reported = std::collections::BTreeSet::new();
+        for dep in &rk.redundant {
+            let c = sys.eqs[dep.row].constraint;
+            if !reported.insert(c) {
+                continue;
+            }
+            let mut with: Vec<usize> = dep
+                .depends_on
+                .iter()
+                .map(|&r| sys.eqs[r].constraint)
+                .filter(|&o| o != c)
+                .collect();
+            with.sort_unstable();
+            with.dedup();
+            diagnostics.push(Diagnostic::Redundant {
+                constraint: sys.constraint_ids[c].clone(),
+                redundant_with: with.into_iter().map(|o| sys.constraint_ids[o].clone()).collect(),
+            });
+        }
+        if dof > 0 {
+            for e in &sys.entities {
+                let ecols: Vec<usize> = (e.off..e.off + e.len).filter_map(|g| cols.col_of[g]).collect();
+                let dirs = rank::free_directions(&rk, &ecols);
+                if dirs.is_empty() {
+                    continue;
+                }
+                let directions = dirs
+                    .iter()
+                    .map(|d| {
+                        ecols
+                            .iter()
+                            .zip(d)
+                            .filter(|(_, v)| v.abs() > 1e-12)
+                            .map(|(c, v)| (sys.param_name(cols.param_of[*c]), *v))
+                            .collect()
+                    })
+                    .collect();
+                diagnostics.push(Diagnostic::UnderConstrained {
+                    entity: e.id.clone(),
+                    free_dof: dirs.len(),
+                    directions,
+                });
+            }
+        }
+        let status = if !rk.redundant.is_empty() {
+            Status::Redundant
+        } else if dof > 0 {
+            Status::UnderConstrained
+        } else {
+            Status::WellConstrained
+        };
+        (status, dof)
+    } else {
+        (Status::NotAnalysed, 0)
+    };
+
+    let mut seen = std::collections::BTreeSet::new();
+    let measurements = sys
+        .refs
+        .iter()
+        .filter(|eq| seen.insert(eq.constraint))
+        .map(|eq| Measurement {
+            constraint: sys.constraint_ids[eq.constraint].clone(),
+            value: measure(&eq.form, &System::eq_values(eq, &x)),
+        })
+        .collect();
+    let entities = normalise_angles(sys.entity_specs(sketch, &x));
+    Ok(Solution {
+        status,
+        dof,
+        diagnostics,
+        entities,
+        measurements,
+        steps,
+        iterations,
+    })
+}
+
+/// Arc start angles into `[-pi, pi)` (end shifted with them): same geometry, stable output.
+fn normalise_angles(mut entities: Vec<EntitySpec>) -> Vec<EntitySpec> {
+    for e in &mut entities {
+        if let Geometry::Arc {
+            start_angle, end_angle, ..
+        } = &mut e.geometry
+        {
+            let w = (*start_angle + PI).rem_euclid(TAU) - PI;
+            *end_angle += w - *start_angle;
+            *start_angle = w;
+        }
+    }
+    entities
+}
+
+/// After the continuation failed: a least-squares solve straight to the targets, then the rank
+/// analysis tells conflicting constraints from a plain failure to converge.
+#[allow(clippy::too_many_arguments)]
+fn diagnose_failure(
+    sys: &System,
+    cols: &Columns,
+    x0: &[f64],
+    targets: &[f64],
+    np: NewtonParams,
+    opts: &SolveOptions,
+    reached: f64,
+    iterations: usize,
+) -> SolveError {
+    let mut x = x0.to_vec();
+    let r = newton::solve(
+        sys,
+        cols,
+        &mut x,
+        targets,
+        NewtonParams {
+            max_iter: np.max_iter * 4,
+            ..np
+        },
+    );
+    let ev = newton::evaluate(sys, cols, &x, targets);
+    let residuals = constraint_residuals(sys, &ev.f, opts.tolerance);
+    let rk = rank::analyse(&ev.jac);
+    // Residual above which a dependent group counts as contradicting (well above round-off).
+    let conflict_tol = 1e3 * opts.tolerance;
+    let mut groups: Vec<Vec<String>> = Vec::new();
+    for dep in &rk.redundant {
+        let rows: Vec<usize> = dep.depends_on.iter().copied().chain([dep.row]).collect();
+        if rows.iter().any(|&r| ev.f[r].abs() > conflict_tol) {
+            let mut cs: Vec<usize> = rows.iter().map(|&r| sys.eqs[r].constraint).collect();
+            cs.sort_unstable();
+            cs.dedup();
+            let g: Vec<String> = cs.into_iter().map(|c| sys.constraint_ids[c].clone()).collect();
+            if !groups.contains(&g) {
+                groups.push(g);
+            }
+        }
+    }
+    if !groups.is_empty() && !r.converged {
+        return SolveError::Conflicting { groups, residuals };
+    }
+    SolveError::DidNotConverge {
+        iterations: iterations + r.iterations,
+        reached,
+        residuals,
+    }
+}
