@@ -185,3 +185,29 @@ mod laws {
         }
     }
 }
+
+#[test]
+fn revolved_primitives_survive_mirror_and_rotation() {
+    // Poles (degenerate edges), cone apexes and torus double seams through the uv maps.
+    use kernel::ops::{make_cone, make_sphere, make_torus};
+    let t = tol();
+    let f = Frame::from_z_x(DVec3::new(1.0, 2.0, -1.0), DVec3::new(0.3, 0.4, 1.0), DVec3::X).unwrap();
+    let bodies = [
+        (make_sphere("sph", f, 3.0, &t).unwrap().0, 4.0 / 3.0 * PI * 27.0),
+        (make_cone("cone", f, 2.0, 0.0, 5.0, &t).unwrap().0, PI * 4.0 * 5.0 / 3.0),
+        (make_cone("frustum", f, 2.0, 1.0, 5.0, &t).unwrap().0, PI * 5.0 / 3.0 * (4.0 + 2.0 + 1.0)),
+        (make_torus("tor", f, 5.0, 1.5, &t).unwrap().0, 2.0 * PI * PI * 5.0 * 1.5 * 1.5),
+    ];
+    let plane = Plane { frame: Frame::from_z(DVec3::new(0.0, 1.0, 0.0), DVec3::new(1.0, -2.0, 0.5)).unwrap() };
+    let axis = Line { origin: DVec3::new(-1.0, 0.0, 2.0), dir: DVec3::new(0.0, 0.6, 0.8) };
+    for (b, vol) in bodies {
+        let g = if b.names.faces.iter().any(|n| n.feature == "tor") { 1 } else { 0 };
+        for moved in [mirror(&b, &plane, &t).unwrap(), rotate(&b, &axis, 2.1, &t).unwrap()] {
+            assert_valid(&moved, g);
+            assert_eq!(moved.names, b.names);
+            let (p0, p1) = (props(&b), props(&moved));
+            assert_rel(p1.volume, vol, 1e-9, "volume");
+            assert_rel(p1.area, p0.area, 1e-9, "area");
+        }
+    }
+}

@@ -101,9 +101,13 @@ pub fn quarter_circle_nurbs(src: &str, r: f64) -> ProfileSegment {
 pub fn assert_valid(b: &Body, genus: i64) {
     let report = kernel::check::check(b, &tol());
     assert!(report.is_valid(), "kernel::check failed:\n{report}");
-    // Every edge used twice with opposite senses.
+    // Every edge used twice with opposite senses (a degenerate pole edge once).
     for e in b.topo.edge_ids() {
         let cs = &b.topo.edge(e).coedges;
+        if b.topo.edge(e).degenerate {
+            assert_eq!(cs.len(), 1, "pole edge {} used {} times", b.names.edges[e.index()], cs.len());
+            continue;
+        }
         assert_eq!(cs.len(), 2, "edge {} used {} times", b.names.edges[e.index()], cs.len());
         assert_ne!(b.topo.coedge(cs[0]).reversed, b.topo.coedge(cs[1]).reversed, "edge {}", b.names.edges[e.index()]);
     }
@@ -130,9 +134,10 @@ pub fn assert_valid(b: &Body, genus: i64) {
             assert_eq!(b.topo.coedge_end(cs[i]), b.topo.coedge_start(cs[(i + 1) % cs.len()]));
         }
     }
-    // Euler-Poincaré: V - E + F - (L - F) = 2 (S - G) with one shell.
-    let (v, e, f, l) =
-        (b.vertex_count() as i64, b.edge_count() as i64, b.face_count() as i64, b.topo.loops.len() as i64);
+    // Euler-Poincaré: V - E + F - (L - F) = 2 (S - G) with one shell; pole edges (no 3D
+    // extent, only there to close (u, v) loops) are not counted.
+    let e = b.topo.edge_ids().filter(|&e| !b.topo.edge(e).degenerate).count() as i64;
+    let (v, f, l) = (b.vertex_count() as i64, b.face_count() as i64, b.topo.loops.len() as i64);
     assert_eq!(v - e + f - (l - f), 2 * (1 - genus), "V={v} E={e} F={f} L={l}");
 }
 
