@@ -29,6 +29,10 @@ pub enum ExportError {
     /// A coordinate or parameter is NaN or infinite.
     #[error("non-finite value in {what}")]
     NonFinite { what: String },
+    /// A mesh handed to a mesh writer (STL) is inconsistent: an index out of range, or more
+    /// triangles than the format can count.
+    #[error("invalid mesh: {0}")]
+    InvalidMesh(String),
     /// The file extension does not name a format we write.
     #[error("unknown export format for {path:?} (want .step, .stp, .igs, .iges or .stl)")]
     UnknownFormat { path: PathBuf },

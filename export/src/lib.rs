@@ -3,7 +3,7 @@
 //! ```text
 //! Part { name, &Body, colours } ──┬─ step::write_step  (AP214 exact B-rep)
 //!                                 ├─ iges::write_iges  (186 solid or 144 faces)
-//!                                 └─ (stl)             (tessellated)
+//!                                 └─ (via kernel::tess::Mesh) stl::write_stl (binary or ASCII)
 //! ```
 //!
 //! Every writer checks its bodies first ([`validity`]) and refuses an invalid solid, writes
@@ -16,12 +16,14 @@ pub mod iges;
 pub mod options;
 pub mod real;
 pub mod step;
+pub mod stl;
 pub mod validity;
 
 pub use error::{ExportError, Result};
 pub use iges::write_iges;
 pub use options::{Colour, ExportOptions, IgesMode, Part, Timestamp};
 pub use step::write_step;
+pub use stl::{stl_bytes, write_body_stl, write_stl, write_stl_to, StlFormat, StlOptions};
 
 use std::path::Path;
 
