@@ -121,151 +121,199 @@ fn frustum_and_diamond_touching_the_axis_at_a_vertex() {
 
 #[test]
 fn half_disc_gives_a_sphere_with_two_poles() {
-    let m = Meridian::tilted();
-    let r = 3.5;
-    let outer = ProfileLoop {
-        segments: vec![
-            m.arc("a1", (0.0, 1.0), r, -FRAC_PI_2, FRAC_PI_2),
-            m.line("l1", (0.0, 1.0 + r), (0.0, 1.0 - r)),
-        ],
-    };
-    let b = rev(&m, outer, vec![], Angle::Full);
-    assert_eq!(counts(&b), (1, 3, 2));
-    assert_eq!(kinds(&b), ["sphere"]);
-    assert_eq!(b.topo.edges.iter().filter(|e| e.degenerate).count(), 2);
-    assert_mass(
-        &b,
-        4.0 / 3.0 * PI * r.powi(3),
-        4.0 * PI * r * r,
-        m.world_point(DVec3::new(0.0, 0.0, 1.0)),
-        r,
-    );
-    // Pole pcurves run along v = -pi/2 and v = pi/2.
-    for e in b.topo.edge_ids().filter(|&e| b.topo.edge(e).degenerate) {
-        let c = b.topo.edge(e).coedges[0];
-        let pc = b.pcurve(c);
-        let v = pc.point(0.0).y;
-        assert!((v.abs() - FRAC_PI_2).abs() < 1e-12, "pole at v = {v}");
-        assert!((pc.point(1.0).y - v).abs() < 1e-15);
+    // Both orientations of the profile plane: loops (and arcs) run either way in (rho, h).
+    for m in [Meridian::tilted(), Meridian::tilted().flipped()] {
+        let r = 3.5;
+        let outer = ProfileLoop {
+            segments: vec![
+                m.arc("a1", (0.0, 1.0), r, -FRAC_PI_2, FRAC_PI_2),
+                m.line("l1", (0.0, 1.0 + r), (0.0, 1.0 - r)),
+            ],
+        };
+        let b = rev(&m, outer, vec![], Angle::Full);
+        assert_eq!(counts(&b), (1, 3, 2));
+        assert_eq!(kinds(&b), ["sphere"]);
+        assert_eq!(b.topo.edges.iter().filter(|e| e.degenerate).count(), 2);
+        assert_mass(
+            &b,
+            4.0 / 3.0 * PI * r.powi(3),
+            4.0 * PI * r * r,
+            m.world_point(DVec3::new(0.0, 0.0, 1.0)),
+            r,
+        );
+        // Pole pcurves run along v = -pi/2 and v = pi/2.
+        for e in b.topo.edge_ids().filter(|&e| b.topo.edge(e).degenerate) {
+            let c = b.topo.edge(e).coedges[0];
+            let pc = b.pcurve(c);
+            let v = pc.point(0.0).y;
+            assert!((v.abs() - FRAC_PI_2).abs() < 1e-12, "pole at v = {v}");
+            assert!((pc.point(1.0).y - v).abs() < 1e-15);
+        }
     }
 }
 
 #[test]
 fn quarter_disc_gives_a_hemisphere() {
-    let m = Meridian::tilted();
-    let r = 2.0;
-    // Clockwise arc from the pole down to the equator, then the equator line, then the axis.
-    let outer = ProfileLoop {
-        segments: vec![
-            m.arc("a1", (0.0, 0.0), r, FRAC_PI_2, 0.0),
-            m.line("l1", (r, 0.0), (0.0, 0.0)),
-            m.line("l2", (0.0, 0.0), (0.0, r)),
-        ],
-    };
-    let b = rev(&m, outer, vec![], Angle::Full);
-    assert_eq!(counts(&b), (2, 3, 2));
-    assert_eq!(kinds(&b), ["plane", "sphere"]);
-    let v = 2.0 / 3.0 * PI * r.powi(3);
-    assert_mass(
-        &b,
-        v,
-        3.0 * PI * r * r,
-        m.world_point(DVec3::new(0.0, 0.0, 3.0 * r / 8.0)),
-        r,
-    );
+    // Both orientations of the profile plane: loops (and arcs) run either way in (rho, h).
+    for m in [Meridian::tilted(), Meridian::tilted().flipped()] {
+        let r = 2.0;
+        // Clockwise arc from the pole down to the equator, then the equator line, then the axis.
+        let outer = ProfileLoop {
+            segments: vec![
+                m.arc("a1", (0.0, 0.0), r, FRAC_PI_2, 0.0),
+                m.line("l1", (r, 0.0), (0.0, 0.0)),
+                m.line("l2", (0.0, 0.0), (0.0, r)),
+            ],
+        };
+        let b = rev(&m, outer, vec![], Angle::Full);
+        assert_eq!(counts(&b), (2, 3, 2));
+        assert_eq!(kinds(&b), ["plane", "sphere"]);
+        let v = 2.0 / 3.0 * PI * r.powi(3);
+        assert_mass(
+            &b,
+            v,
+            3.0 * PI * r * r,
+            m.world_point(DVec3::new(0.0, 0.0, 3.0 * r / 8.0)),
+            r,
+        );
+    }
 }
 
 #[test]
 fn off_axis_circle_gives_a_torus() {
-    let m = Meridian::tilted();
-    let (big, r) = (6.0, 1.5);
-    let outer = ProfileLoop {
-        segments: vec![ProfileSegment {
-            source: "c1".into(),
-            curve: Curve2::Circle {
-                center: m.uv(big, 2.0),
-                x: m.dir(0.0, 1.0),
-                y: m.dir(-1.0, 0.0),
-                radius: r,
-            },
-            range: Interval::new(0.0, TAU),
-        }],
-    };
-    let b = rev(&m, outer, vec![], Angle::Full);
-    // One face closed both ways: one seam in u (the profile circle), one in v (the circle
-    // swept by the profile's vertex); V - E + F = 0 (genus 1).
-    assert_eq!(counts(&b), (1, 2, 1));
-    assert_eq!(kinds(&b), ["torus"]);
-    assert_mass(
-        &b,
-        2.0 * PI * PI * big * r * r,
-        4.0 * PI * PI * big * r,
-        m.world_point(DVec3::new(0.0, 0.0, 2.0)),
-        big,
-    );
+    // Both orientations of the profile plane: loops (and arcs) run either way in (rho, h).
+    for m in [Meridian::tilted(), Meridian::tilted().flipped()] {
+        let (big, r) = (6.0, 1.5);
+        let outer = ProfileLoop {
+            segments: vec![ProfileSegment {
+                source: "c1".into(),
+                curve: Curve2::Circle {
+                    center: m.uv(big, 2.0),
+                    x: m.dir(0.0, 1.0),
+                    y: m.dir(-1.0, 0.0),
+                    radius: r,
+                },
+                range: Interval::new(0.0, TAU),
+            }],
+        };
+        let b = rev(&m, outer, vec![], Angle::Full);
+        // One face closed both ways: one seam in u (the profile circle), one in v (the circle
+        // swept by the profile's vertex); V - E + F = 0 (genus 1).
+        assert_eq!(counts(&b), (1, 2, 1));
+        assert_eq!(kinds(&b), ["torus"]);
+        assert_mass(
+            &b,
+            2.0 * PI * PI * big * r * r,
+            4.0 * PI * PI * big * r,
+            m.world_point(DVec3::new(0.0, 0.0, 2.0)),
+            big,
+        );
+    }
+}
+
+#[test]
+fn partial_torus_from_a_circle() {
+    // A full-circle profile turned by 90 degrees: the side face is closed in v (the circle
+    // swept by the profile's single vertex is used twice by it) and the caps are discs.
+    // Both orientations of the profile plane: loops (and arcs) run either way in (rho, h).
+    for m in [Meridian::tilted(), Meridian::tilted().flipped()] {
+        let (big, r) = (6.0, 1.5);
+        let a = FRAC_PI_2;
+        let outer = ProfileLoop {
+            segments: vec![ProfileSegment {
+                source: "c1".into(),
+                curve: Curve2::Circle {
+                    center: m.uv(big, 2.0),
+                    x: m.dir(1.0, 0.0),
+                    y: m.dir(0.0, 1.0),
+                    radius: r,
+                },
+                range: Interval::new(0.0, TAU),
+            }],
+        };
+        let b = rev(&m, outer, vec![], Angle::Partial(a));
+        assert_eq!(counts(&b), (3, 3, 2));
+        assert_eq!(kinds(&b), ["plane", "plane", "torus"]);
+        // Disc moments: A = pi r², ∫rho dA = A R, ∫rho² dA = A (R² + r²/4), ∫rho h dA = A R h.
+        let area_disc = PI * r * r;
+        let i2 = area_disc * (big * big + r * r / 4.0);
+        let v = area_disc * big * a;
+        let c = DVec3::new(i2 * a.sin() / v, i2 * (1.0 - a.cos()) / v, 2.0);
+        assert_mass(
+            &b,
+            v,
+            2.0 * PI * r * big * a + 2.0 * area_disc,
+            m.world_point(c),
+            big,
+        );
+    }
 }
 
 #[test]
 fn spindle_arc_becomes_a_surface_of_revolution() {
     // An arc whose circle crosses the axis (R < r) but which itself stays on one side: a lens
     // cut from a spindle torus. Region: the arc and its chord on the axis.
-    let m = Meridian::tilted();
-    let (c, r) = (1.0, 2.0);
-    // Circle centred at rho = -c (beyond the axis), radius r > c: the arc from (0, -hh)
-    // through (r - c, 0) to (0, hh) stays on rho >= 0.
-    let hh = (r * r - c * c as f64).sqrt();
-    let a0 = (-hh).atan2(c);
-    let a1 = hh.atan2(c);
-    let outer = ProfileLoop {
-        segments: vec![
-            m.arc("a1", (-c, 0.0), r, a0, a1),
-            m.line("l1", (0.0, hh), (0.0, -hh)),
-        ],
-    };
-    let b = rev(&m, outer, vec![], Angle::Full);
-    assert_eq!(kinds(&b), ["revolution"]);
-    assert_eq!(b.topo.edges.iter().filter(|e| e.degenerate).count(), 2);
-    // V = pi ∫ rho(h)^2 dh with rho = sqrt(r^2 - h^2) - c.
-    let v = PI
-        * (2.0 * (r * r + c * c) * hh
-            - 2.0 * hh.powi(3) / 3.0
-            - 2.0 * c * (hh * (r * r - hh * hh).sqrt() + r * r * (hh / r).asin()));
-    let mm = mass(&b);
-    assert!(rel_close(mm.volume, v, REL), "{} vs {v}", mm.volume);
+    // Both orientations of the profile plane: loops (and arcs) run either way in (rho, h).
+    for m in [Meridian::tilted(), Meridian::tilted().flipped()] {
+        let (c, r) = (1.0, 2.0);
+        // Circle centred at rho = -c (beyond the axis), radius r > c: the arc from (0, -hh)
+        // through (r - c, 0) to (0, hh) stays on rho >= 0.
+        let hh = (r * r - c * c as f64).sqrt();
+        let a0 = (-hh).atan2(c);
+        let a1 = hh.atan2(c);
+        let outer = ProfileLoop {
+            segments: vec![
+                m.arc("a1", (-c, 0.0), r, a0, a1),
+                m.line("l1", (0.0, hh), (0.0, -hh)),
+            ],
+        };
+        let b = rev(&m, outer, vec![], Angle::Full);
+        assert_eq!(kinds(&b), ["revolution"]);
+        assert_eq!(b.topo.edges.iter().filter(|e| e.degenerate).count(), 2);
+        // V = pi ∫ rho(h)^2 dh with rho = sqrt(r^2 - h^2) - c.
+        let v = PI
+            * (2.0 * (r * r + c * c) * hh
+                - 2.0 * hh.powi(3) / 3.0
+                - 2.0 * c * (hh * (r * r - hh * hh).sqrt() + r * r * (hh / r).asin()));
+        let mm = mass(&b);
+        assert!(rel_close(mm.volume, v, REL), "{} vs {v}", mm.volume);
+    }
 }
 
 #[test]
 fn half_ellipse_gives_a_spheroid_as_a_surface_of_revolution() {
-    let m = Meridian::tilted();
-    let (a, c) = (3.0, 5.0); // equatorial and polar semi-axes
-    let outer = ProfileLoop {
-        segments: vec![
-            ProfileSegment {
-                source: "e1".into(),
-                curve: Curve2::Ellipse {
-                    center: m.uv(0.0, 0.0),
-                    x: m.dir(0.0, 1.0),
-                    y: m.dir(-1.0, 0.0),
-                    major: c,
-                    minor: a,
+    // Both orientations of the profile plane: loops (and arcs) run either way in (rho, h).
+    for m in [Meridian::tilted(), Meridian::tilted().flipped()] {
+        let (a, c) = (3.0, 5.0); // equatorial and polar semi-axes
+        let outer = ProfileLoop {
+            segments: vec![
+                ProfileSegment {
+                    source: "e1".into(),
+                    curve: Curve2::Ellipse {
+                        center: m.uv(0.0, 0.0),
+                        x: m.dir(0.0, 1.0),
+                        y: m.dir(-1.0, 0.0),
+                        major: c,
+                        minor: a,
+                    },
+                    range: Interval::new(PI, TAU),
                 },
-                range: Interval::new(PI, TAU),
-            },
-            m.line("l1", (0.0, c), (0.0, -c)),
-        ],
-    };
-    let b = rev(&m, outer, vec![], Angle::Full);
-    assert_eq!(counts(&b), (1, 3, 2));
-    assert_eq!(kinds(&b), ["revolution"]);
-    let e = (1.0 - a * a / (c * c)).sqrt();
-    let area = 2.0 * PI * a * a * (1.0 + c / (a * e) * e.asin());
-    assert_mass(
-        &b,
-        4.0 / 3.0 * PI * a * a * c,
-        area,
-        m.world_point(DVec3::ZERO),
-        c,
-    );
+                m.line("l1", (0.0, c), (0.0, -c)),
+            ],
+        };
+        let b = rev(&m, outer, vec![], Angle::Full);
+        assert_eq!(counts(&b), (1, 3, 2));
+        assert_eq!(kinds(&b), ["revolution"]);
+        let e = (1.0 - a * a / (c * c)).sqrt();
+        let area = 2.0 * PI * a * a * (1.0 + c / (a * e) * e.asin());
+        assert_mass(
+            &b,
+            4.0 / 3.0 * PI * a * a * c,
+            area,
+            m.world_point(DVec3::ZERO),
+            c,
+        );
+    }
 }
 
 /// A quadratic Bezier (as a NURBS) from `(rho0, 0)` to the axis at `(0, hgt)`, closed by the
@@ -273,50 +321,52 @@ fn half_ellipse_gives_a_spheroid_as_a_surface_of_revolution() {
 /// (the integrand is a degree-5 polynomial in the Bezier parameter).
 #[test]
 fn bspline_dome_reaching_the_axis() {
-    let m = Meridian::tilted();
-    let (rho0, rho1, h1, hgt) = (4.0, 3.0, 3.0, 5.0);
-    let ctrl = vec![m.uv(rho0, 0.0), m.uv(rho1, h1), m.uv(0.0, hgt)];
-    let spline = NurbsCurveG {
-        degree: 2,
-        knots: vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0],
-        ctrl,
-        weights: None,
-    };
-    let outer = ProfileLoop {
-        segments: vec![
-            m.line("l1", (0.0, 0.0), (rho0, 0.0)),
-            ProfileSegment {
-                source: "b1".into(),
-                curve: Curve2::Nurbs(spline),
-                range: Interval::new(0.0, 1.0),
-            },
-            m.line("l2", (0.0, hgt), (0.0, 0.0)),
-        ],
-    };
-    let b = rev(&m, outer, vec![], Angle::Full);
-    assert_eq!(counts(&b), (2, 3, 2));
-    assert_eq!(kinds(&b), ["plane", "revolution"]);
-    let rho = |t: f64| rho0 * (1.0 - t) * (1.0 - t) + 2.0 * rho1 * t * (1.0 - t);
-    let dh = |t: f64| 2.0 * h1 * (1.0 - 2.0 * t) + 2.0 * hgt * t;
-    let g = [
-        (-(0.6f64).sqrt(), 5.0 / 9.0),
-        (0.0, 8.0 / 9.0),
-        ((0.6f64).sqrt(), 5.0 / 9.0),
-    ];
-    let v: f64 = g
-        .iter()
-        .map(|&(x, w)| {
-            let t = 0.5 * (x + 1.0);
-            0.5 * w * PI * rho(t).powi(2) * dh(t)
-        })
-        .sum();
-    let mm = mass(&b);
-    assert!(rel_close(mm.volume, v, REL), "{} vs {v}", mm.volume);
-    // Partial turn of the same dome: Pappus scales the volume by the angle.
-    let p = m.profile(b_outer(&m, rho0, rho1, h1, hgt), vec![]);
-    let (bp, _) = revolve("rev1", &p, m.axis(), Angle::Partial(2.0), &tol()).unwrap();
-    assert_valid(&bp);
-    assert!(rel_close(mass(&bp).volume, v * 2.0 / TAU, REL));
+    // Both orientations of the profile plane: loops (and arcs) run either way in (rho, h).
+    for m in [Meridian::tilted(), Meridian::tilted().flipped()] {
+        let (rho0, rho1, h1, hgt) = (4.0, 3.0, 3.0, 5.0);
+        let ctrl = vec![m.uv(rho0, 0.0), m.uv(rho1, h1), m.uv(0.0, hgt)];
+        let spline = NurbsCurveG {
+            degree: 2,
+            knots: vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0],
+            ctrl,
+            weights: None,
+        };
+        let outer = ProfileLoop {
+            segments: vec![
+                m.line("l1", (0.0, 0.0), (rho0, 0.0)),
+                ProfileSegment {
+                    source: "b1".into(),
+                    curve: Curve2::Nurbs(spline),
+                    range: Interval::new(0.0, 1.0),
+                },
+                m.line("l2", (0.0, hgt), (0.0, 0.0)),
+            ],
+        };
+        let b = rev(&m, outer, vec![], Angle::Full);
+        assert_eq!(counts(&b), (2, 3, 2));
+        assert_eq!(kinds(&b), ["plane", "revolution"]);
+        let rho = |t: f64| rho0 * (1.0 - t) * (1.0 - t) + 2.0 * rho1 * t * (1.0 - t);
+        let dh = |t: f64| 2.0 * h1 * (1.0 - 2.0 * t) + 2.0 * hgt * t;
+        let g = [
+            (-(0.6f64).sqrt(), 5.0 / 9.0),
+            (0.0, 8.0 / 9.0),
+            ((0.6f64).sqrt(), 5.0 / 9.0),
+        ];
+        let v: f64 = g
+            .iter()
+            .map(|&(x, w)| {
+                let t = 0.5 * (x + 1.0);
+                0.5 * w * PI * rho(t).powi(2) * dh(t)
+            })
+            .sum();
+        let mm = mass(&b);
+        assert!(rel_close(mm.volume, v, REL), "{} vs {v}", mm.volume);
+        // Partial turn of the same dome: Pappus scales the volume by the angle.
+        let p = m.profile(b_outer(&m, rho0, rho1, h1, hgt), vec![]);
+        let (bp, _) = revolve("rev1", &p, m.axis(), Angle::Partial(2.0), &tol()).unwrap();
+        assert_valid(&bp);
+        assert!(rel_close(mass(&bp).volume, v * 2.0 / TAU, REL));
+    }
 }
 
 fn b_outer(m: &Meridian, rho0: f64, rho1: f64, h1: f64, hgt: f64) -> ProfileLoop {
@@ -355,32 +405,34 @@ fn partial_angles_of_a_rectangle() {
 
 #[test]
 fn partial_angles_with_poles() {
-    let m = Meridian::tilted();
-    for deg in [90.0f64, 180.0, 270.0] {
-        let a = deg.to_radians();
-        // Cone with apex and a disc sector: the apex is one vertex shared by both caps.
-        let b = polygon_case(&m, &[(0.0, 0.0), (4.0, 0.0), (0.0, 9.0)], Angle::Partial(a));
-        // Faces: disc sector, cone, 2 caps. Edges: axis, 2 x 2 meridians, arc, apex pole.
-        assert_eq!(counts(&b), (4, 7, 4), "cone at {deg} degrees");
-        // Sphere wedge from a half disc.
-        let r = 2.5;
-        let outer = ProfileLoop {
-            segments: vec![
-                m.arc("a1", (0.0, 0.0), r, -FRAC_PI_2, FRAC_PI_2),
-                m.line("l1", (0.0, r), (0.0, -r)),
-            ],
-        };
-        let b = rev(&m, outer, vec![], Angle::Partial(a));
-        assert_eq!(counts(&b), (3, 5, 2), "sphere wedge at {deg} degrees");
-        // Half disc: area pi r²/2, centroid rho = 4r/(3 pi): V = a r³ 2/3; ∫rho² dA = pi r⁴/8... use
-        // the closed forms of a sphere wedge: V = (a / 2pi) 4/3 pi r³, area = (a/2pi) 4 pi r² + pi r².
-        let v = a / TAU * 4.0 / 3.0 * PI * r.powi(3);
-        let area = a / TAU * 4.0 * PI * r * r + PI * r * r;
-        // Centroid along the bisector at rho = (3 pi r / 16) * sin(a/2) / (a/2) ... from Pappus
-        // moments: ∫rho² dA over the half disc = pi r⁴ / 8 (about the diameter: (pi r⁴/8)).
-        let i2 = PI * r.powi(4) / 8.0;
-        let c = DVec3::new(i2 * a.sin() / v, i2 * (1.0 - a.cos()) / v, 0.0);
-        assert_mass(&b, v, area, m.world_point(c), r);
+    // Both orientations of the profile plane: loops (and arcs) run either way in (rho, h).
+    for m in [Meridian::tilted(), Meridian::tilted().flipped()] {
+        for deg in [90.0f64, 180.0, 270.0] {
+            let a = deg.to_radians();
+            // Cone with apex and a disc sector: the apex is one vertex shared by both caps.
+            let b = polygon_case(&m, &[(0.0, 0.0), (4.0, 0.0), (0.0, 9.0)], Angle::Partial(a));
+            // Faces: disc sector, cone, 2 caps. Edges: axis, 2 x 2 meridians, arc, apex pole.
+            assert_eq!(counts(&b), (4, 7, 4), "cone at {deg} degrees");
+            // Sphere wedge from a half disc.
+            let r = 2.5;
+            let outer = ProfileLoop {
+                segments: vec![
+                    m.arc("a1", (0.0, 0.0), r, -FRAC_PI_2, FRAC_PI_2),
+                    m.line("l1", (0.0, r), (0.0, -r)),
+                ],
+            };
+            let b = rev(&m, outer, vec![], Angle::Partial(a));
+            assert_eq!(counts(&b), (3, 5, 2), "sphere wedge at {deg} degrees");
+            // Half disc: area pi r²/2, centroid rho = 4r/(3 pi): V = a r³ 2/3; ∫rho² dA = pi r⁴/8... use
+            // the closed forms of a sphere wedge: V = (a / 2pi) 4/3 pi r³, area = (a/2pi) 4 pi r² + pi r².
+            let v = a / TAU * 4.0 / 3.0 * PI * r.powi(3);
+            let area = a / TAU * 4.0 * PI * r * r + PI * r * r;
+            // Centroid along the bisector at rho = (3 pi r / 16) * sin(a/2) / (a/2) ... from Pappus
+            // moments: ∫rho² dA over the half disc = pi r⁴ / 8 (about the diameter: (pi r⁴/8)).
+            let i2 = PI * r.powi(4) / 8.0;
+            let c = DVec3::new(i2 * a.sin() / v, i2 * (1.0 - a.cos()) / v, 0.0);
+            assert_mass(&b, v, area, m.world_point(c), r);
+        }
     }
 }
 
@@ -509,62 +561,64 @@ fn profile_with_a_hole() {
 
 #[test]
 fn axis_crossing_the_profile_is_an_error_naming_the_segment() {
-    let m = Meridian::tilted();
-    let p = m.profile(
-        m.polygon("sk1.l", &[(-1.0, 0.0), (3.0, 0.0), (3.0, 2.0), (-1.0, 2.0)]),
-        vec![],
-    );
-    match revolve("rev1", &p, m.axis(), Angle::Full, &tol()) {
-        Err(KernelError::BadProfile { profile, reason }) => {
-            assert_eq!(profile, "sk1");
-            assert!(
-                reason.contains("sk1.l1") && reason.contains("axis"),
-                "{reason}"
-            );
+    // Both orientations of the profile plane: loops (and arcs) run either way in (rho, h).
+    for m in [Meridian::tilted(), Meridian::tilted().flipped()] {
+        let p = m.profile(
+            m.polygon("sk1.l", &[(-1.0, 0.0), (3.0, 0.0), (3.0, 2.0), (-1.0, 2.0)]),
+            vec![],
+        );
+        match revolve("rev1", &p, m.axis(), Angle::Full, &tol()) {
+            Err(KernelError::BadProfile { profile, reason }) => {
+                assert_eq!(profile, "sk1");
+                assert!(
+                    (reason.contains("sk1.l1") || reason.contains("sk1.l3")) && reason.contains("crosses the revolve axis"),
+                    "{reason}"
+                );
+            }
+            other => panic!("expected BadProfile, got {other:?}"),
         }
-        other => panic!("expected BadProfile, got {other:?}"),
-    }
-    // Touching the axis at a vertex and continuing on the other side is crossing too.
-    let p = m.profile(
-        m.polygon("sk1.l", &[(0.0, 0.0), (2.0, 1.0), (0.0, 2.0), (-2.0, 1.0)]),
-        vec![],
-    );
-    assert!(matches!(
-        revolve("rev1", &p, m.axis(), Angle::Full, &tol()),
-        Err(KernelError::BadProfile { .. })
-    ));
-    // An arc bulging across the axis.
-    let outer = ProfileLoop {
-        segments: vec![
-            m.arc("sk1.a1", (0.5, 0.0), 1.0, -FRAC_PI_2, FRAC_PI_2),
-            m.line("sk1.l1", (0.5, 1.0), (0.5, -1.0)),
-        ],
-    };
-    let flipped = ProfileLoop {
-        segments: vec![
-            m.arc("sk1.a1", (0.5, 0.0), 1.0, FRAC_PI_2, 3.0 * FRAC_PI_2),
-            m.line("sk1.l1", (0.5, -1.0), (0.5, 1.0)),
-        ],
-    };
-    assert!(revolve(
-        "rev1",
-        &m.profile(outer, vec![]),
-        m.axis(),
-        Angle::Full,
-        &tol()
-    )
-    .is_ok());
-    match revolve(
-        "rev1",
-        &m.profile(flipped, vec![]),
-        m.axis(),
-        Angle::Full,
-        &tol(),
-    ) {
-        Err(KernelError::BadProfile { reason, .. }) => {
-            assert!(reason.contains("sk1.a1"), "{reason}")
+        // Touching the axis at a vertex and continuing on the other side is crossing too.
+        let p = m.profile(
+            m.polygon("sk1.l", &[(0.0, 0.0), (2.0, 1.0), (0.0, 2.0), (-2.0, 1.0)]),
+            vec![],
+        );
+        assert!(matches!(
+            revolve("rev1", &p, m.axis(), Angle::Full, &tol()),
+            Err(KernelError::BadProfile { .. })
+        ));
+        // An arc bulging across the axis.
+        let outer = ProfileLoop {
+            segments: vec![
+                m.arc("sk1.a1", (0.5, 0.0), 1.0, -FRAC_PI_2, FRAC_PI_2),
+                m.line("sk1.l1", (0.5, 1.0), (0.5, -1.0)),
+            ],
+        };
+        let flipped = ProfileLoop {
+            segments: vec![
+                m.arc("sk1.a1", (0.5, 0.0), 1.0, FRAC_PI_2, 3.0 * FRAC_PI_2),
+                m.line("sk1.l1", (0.5, -1.0), (0.5, 1.0)),
+            ],
+        };
+        assert!(revolve(
+            "rev1",
+            &m.profile(outer, vec![]),
+            m.axis(),
+            Angle::Full,
+            &tol()
+        )
+        .is_ok());
+        match revolve(
+            "rev1",
+            &m.profile(flipped, vec![]),
+            m.axis(),
+            Angle::Full,
+            &tol(),
+        ) {
+            Err(KernelError::BadProfile { reason, .. }) => {
+                assert!(reason.contains("sk1.a1"), "{reason}")
+            }
+            other => panic!("expected BadProfile, got {other:?}"),
         }
-        other => panic!("expected BadProfile, got {other:?}"),
     }
 }
 

@@ -70,6 +70,20 @@ impl Meridian {
         .unwrap();
         Meridian::new(g, 0.7, DVec2::new(-4.0, 1.5))
     }
+    /// The same meridian half-plane with the profile plane's axes swapped, so its normal (and
+    /// with it the orientation of every profile loop seen in `(rho, h)`) is reversed.
+    pub fn flipped(&self) -> Meridian {
+        let p = self.plane;
+        Meridian {
+            g: self.g,
+            plane: Frame {
+                origin: p.origin,
+                x: p.y,
+                y: p.x,
+                z: -p.z,
+            },
+        }
+    }
     /// 2D profile coordinates of the meridian point `(rho, h)`.
     pub fn uv(&self, rho: f64, h: f64) -> DVec2 {
         let p = self.g.origin + rho * self.g.x + h * self.g.z;

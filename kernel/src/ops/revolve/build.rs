@@ -43,14 +43,16 @@ pub(super) struct Sweep {
 }
 
 impl Sweep {
-    pub fn new(a: Angle) -> Result<Sweep> {
+    /// A partial angle must be finite and at least the angular tolerance away from 0 and from
+    /// a full turn (where the caps would coincide).
+    pub fn new(a: Angle, tol: &Tolerance) -> Result<Sweep> {
         match a {
             Angle::Full => Ok(Sweep {
                 full: true,
                 angle: TAU,
             }),
             Angle::Partial(x) => {
-                if !(x.is_finite() && x > 0.0 && x < TAU) {
+                if !(x.is_finite() && x > tol.angular && x < TAU - tol.angular) {
                     return Err(KernelError::InvalidParameter {
                         what:
                             "revolve angle (radians, 0 < a < 2 pi; use Angle::Full for a full turn)",

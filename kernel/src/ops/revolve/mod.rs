@@ -102,7 +102,7 @@ pub(crate) fn revolve_named(
     caps: [FaceName; 2],
     tol: &Tolerance,
 ) -> Result<(Body, History)> {
-    let sweep = build::Sweep::new(angle)?;
+    let sweep = build::Sweep::new(angle, tol)?;
     // Closure, self-intersection, hole nesting; orientation is normalised but the builder
     // derives the material side from geometry itself.
     let valid = crate::ops::profile_check::validate(profile, tol)?;
