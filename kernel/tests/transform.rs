@@ -202,6 +202,8 @@ fn revolved_primitives_survive_mirror_and_rotation() {
     let axis = Line { origin: DVec3::new(-1.0, 0.0, 2.0), dir: DVec3::new(0.0, 0.6, 0.8) };
     for (b, vol) in bodies {
         let g = if b.names.faces.iter().any(|n| n.feature == "tor") { 1 } else { 0 };
+        // The primitive itself first, so a failure here is not blamed on the transform.
+        assert_valid(&b, g);
         for moved in [mirror(&b, &plane, &t).unwrap(), rotate(&b, &axis, 2.1, &t).unwrap()] {
             assert_valid(&moved, g);
             assert_eq!(moved.names, b.names);
