@@ -12,7 +12,9 @@
 //! - the shell's faces not connected through shared edges (`S` is then not 1: the formula's
 //!   `S` counts connected pieces, so the report names the component count).
 //!
-//! The derived genus is stated in the message of every finding.
+//! A degenerate (pole) edge is a point, not a 1-cell: it is left out of `E` (a sphere with
+//! one face, a seam and two poles counts `2 - 1 + 1 - 0 = 2`). The derived genus is stated in
+//! the message of every finding.
 
 use std::collections::BTreeSet;
 
@@ -61,7 +63,7 @@ fn find(p: &mut [usize], mut x: usize) -> usize {
     x
 }
 
-/// The counts of shell `s` (vertices and edges are those its coedges use).
+/// The counts of shell `s` (vertices and non-degenerate edges are those its coedges use).
 pub fn counts(ctx: &Ctx, s: ShellId) -> ShellCounts {
     let t = &ctx.body.topo;
     let faces = &t.shell(s).faces;
@@ -76,7 +78,9 @@ pub fn counts(ctx: &Ctx, s: ShellId) -> ShellCounts {
             loops += 1;
             for &c in &t.lp(l).coedges {
                 let e = t.coedge(c).edge;
-                edges.insert(e);
+                if !t.edge(e).degenerate {
+                    edges.insert(e);
+                }
                 verts.insert(t.edge(e).start);
                 verts.insert(t.edge(e).end);
                 if let Some(&k0) = edge_face.get(&e.index()) {

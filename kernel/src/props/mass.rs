@@ -125,6 +125,9 @@ fn rel_diff(a: &Raw, b: &Raw, size: f64) -> f64 {
     let da = (a.area - b.area).abs() / a.area.abs().max(f64::MIN_POSITIVE);
     let ca = a.first / a.volume;
     let cb = b.first / b.volume;
+    // The part size: the vertices' extent, or the volume's and area's own scales when the
+    // vertices do not span the part (a torus has one vertex).
+    let size = size.max(a.volume.abs().cbrt()).max(a.area.abs().sqrt());
     let dc = (ca - cb).length() / size.max(f64::MIN_POSITIVE);
     let ds = mat_max_abs(&(a.second - b.second)) / mat_max_abs(&a.second).max(f64::MIN_POSITIVE);
     dv.max(da).max(dc).max(ds)
