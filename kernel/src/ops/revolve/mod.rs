@@ -52,6 +52,33 @@ pub enum Angle {
 /// make no face; their end points become poles (degenerate edges), as do cone apexes and
 /// vertices touching the axis. Edge and vertex names are derived from the faces.
 ///
+/// # Examples
+/// A rectangle beside the `z` axis in the world `x`-`z` plane, turned a quarter turn:
+/// ```
+/// use glam::{DVec2, DVec3};
+/// use kernel::geom::{Curve2, Interval};
+/// use kernel::math::Frame;
+/// use kernel::ops::{revolve, Angle, Axis, Profile, ProfileLoop, ProfileSegment};
+///
+/// let pts = [(2.0, 0.0), (5.0, 0.0), (5.0, 3.0), (2.0, 3.0)];
+/// let segments = (0..4)
+///     .map(|i| {
+///         let a = DVec2::from(pts[i]);
+///         let b = DVec2::from(pts[(i + 1) % 4]);
+///         let curve = Curve2::line(a, b - a);
+///         ProfileSegment { source: format!("sk1.l{}", i + 1), curve, range: Interval::new(0.0, 1.0) }
+///     })
+///     .collect();
+/// let plane = Frame { origin: DVec3::ZERO, x: DVec3::X, y: DVec3::Z, z: -DVec3::Y };
+/// let profile = Profile { id: "sk1".into(), plane, outer: ProfileLoop { segments }, holes: vec![] };
+/// let axis = Axis { origin: DVec3::ZERO, dir: DVec3::Z };
+/// let tol = kernel::Tolerance::default();
+/// let (body, _history) = revolve("rev1", &profile, axis, Angle::Partial(std::f64::consts::FRAC_PI_2), &tol)?;
+/// assert_eq!(body.face_count(), 6); // four sides and two caps
+/// assert!(body.names.faces.iter().any(|n| n.to_string() == "rev1.side(sk1.l2)"));
+/// # Ok::<(), kernel::KernelError>(())
+/// ```
+///
 /// # Errors
 /// - `InvalidParameter` for a degenerate or non-finite axis, an axis not in the profile plane,
 ///   or an angle that is not finite or not in `(0, 2 pi)`;

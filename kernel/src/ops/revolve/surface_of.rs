@@ -225,3 +225,157 @@ fn cone(m: &Meridian, frame: &Frame, tol: &Tolerance) -> Swept {
         v,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::{Circle, Ellipse, Interval, Line};
+    use glam::{DAffine3, DVec3};
+
+    fn frame() -> Frame {
+        Frame::from_z_x(
+            DVec3::new(1.0, 2.0, -1.0),
+            DVec3::new(0.2, 0.4, 1.0),
+            DVec3::new(1.0, -0.3, 0.0),
+        )
+        .unwrap()
+    }
+
+    fn meridian(f: &Frame, curve: Curve, range: Interval) -> Meridian {
+        let l = [curve.point(range.lo), curve.point(range.hi)].map(|p| f.to_local(p));
+        Meridian {
+            curve,
+            range,
+            rho: [l[0].x, l[1].x],
+            h: [l[0].z, l[1].z],
+            on_axis: false,
+        }
+    }
+
+    fn line(f: &Frame, a: (f64, f64), b: (f64, f64)) -> Meridian {
+        let (pa, pb) = (f.to_world(a.0, 0.0, a.1), f.to_world(b.0, 0.0, b.1));
+        meridian(
+            f,
+            Curve::Line(Line::through(pa, pb).unwrap()),
+            Interval::new(0.0, pa.distance(pb)),
+        )
+    }
+
+    /// The law every swept surface obeys: the point at `(u_off + sigma theta, v(t))` is the
+    /// meridian's point at `t` turned by `theta` about the axis.
+    fn assert_sweep_map(f: &Frame, m: &Meridian, kind: &str) {
+        let Kind::Swept(s) = classify(m, f, &Tolerance::default()) else {
+            panic!("not swept")
+        };
+        assert_eq!(s.surface.kind_name(), kind);
+        for th in [0.0, 0.4, 2.0, 5.9] {
+            let rot = DAffine3::from_translation(f.origin)
+                * DAffine3::from_axis_angle(f.z, th)
+                * DAffine3::from_translation(-f.origin);
+            let pc = s.meridian_at(th);
+            for k in 0..=8 {
+                let t = m.range.lerp(k as f64 / 8.0);
+                let want = rot.transform_point3(m.curve.point(t));
+                let got = s.surface.point_uv(pc.point(t));
+                assert!(
+                    want.distance(got) < 1e-12,
+                    "{kind} theta {th} t {t}: {want} vs {got}"
+                );
+            }
+            for (k, t) in [m.range.lo, m.range.hi].into_iter().enumerate() {
+                let want = rot.transform_point3(m.curve.point(t));
+                let got = s.surface.point_uv(s.circle(k).point(th));
+                assert!(
+                    want.distance(got) < 1e-12,
+                    "{kind} circle {k} at theta {th}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn lines_map_exactly_for_every_direction() {
+        let f = frame();
+        assert_sweep_map(&f, &line(&f, (2.0, 0.0), (2.0, 5.0)), "cylinder");
+        assert_sweep_map(&f, &line(&f, (2.0, 5.0), (2.0, -1.0)), "cylinder");
+        // Cones from either end, widening along the axis or against it, with and without apex.
+        assert_sweep_map(&f, &line(&f, (1.0, 0.0), (3.0, 4.0)), "cone");
+        assert_sweep_map(&f, &line(&f, (3.0, 4.0), (1.0, 0.0)), "cone");
+        assert_sweep_map(&f, &line(&f, (1.0, 4.0), (3.0, 0.0)), "cone");
+        assert_sweep_map(&f, &line(&f, (3.0, 0.0), (0.0, 4.0)), "cone");
+        assert_sweep_map(&f, &line(&f, (0.0, 0.0), (3.0, 4.0)), "cone");
+        assert!(matches!(
+            classify(&line(&f, (1.0, 2.0), (4.0, 2.0)), &f, &Tolerance::default()),
+            Kind::Plane { .. }
+        ));
+    }
+
+    #[test]
+    fn arcs_and_ellipses_map_exactly() {
+        let f = frame();
+        let circle = |c: (f64, f64), r: f64, ccw: bool| {
+            let y = if ccw { f.z } else { -f.z };
+            Circle {
+                frame: Frame {
+                    origin: f.to_world(c.0, 0.0, c.1),
+                    x: f.x,
+                    y,
+                    z: f.x.cross(y),
+                },
+                radius: r,
+            }
+        };
+        let pi = std::f64::consts::PI;
+        for ccw in [true, false] {
+            // The right half circle, traversed upwards (ccw) or downwards.
+            let range = Interval::new(-0.5 * pi, 0.5 * pi);
+            assert_sweep_map(
+                &f,
+                &meridian(&f, Curve::Circle(circle((0.0, 1.0), 2.0, ccw)), range),
+                "sphere",
+            );
+            assert_sweep_map(
+                &f,
+                &meridian(
+                    &f,
+                    Curve::Circle(circle((5.0, 1.0), 2.0, ccw)),
+                    Interval::new(0.3, 6.0),
+                ),
+                "torus",
+            );
+            assert_sweep_map(
+                &f,
+                &meridian(
+                    &f,
+                    Curve::Circle(circle((5.0, 1.0), 2.0, ccw)),
+                    Interval::new(-3.0, 2.0),
+                ),
+                "torus",
+            );
+            assert_sweep_map(
+                &f,
+                &meridian(
+                    &f,
+                    Curve::Circle(circle((1.0, 1.0), 2.0, ccw)),
+                    Interval::new(-1.0, 1.0),
+                ),
+                "revolution",
+            );
+        }
+        let e = Ellipse {
+            frame: Frame {
+                origin: f.to_world(4.0, 0.0, 0.0),
+                x: f.z,
+                y: -f.x,
+                z: f.z.cross(-f.x),
+            },
+            major: 3.0,
+            minor: 1.5,
+        };
+        assert_sweep_map(
+            &f,
+            &meridian(&f, Curve::Ellipse(e), Interval::new(0.2, 3.0)),
+            "revolution",
+        );
+    }
+}
