@@ -3,6 +3,8 @@
 //! [`crate::name::History`].
 //!
 //! - `primitives`: box, cylinder (and, from the same builder conventions, cone, sphere, torus);
+//! - `primitives_round`: cone, sphere, torus, built by `revolve`;
+//! - `revolve`: a profile turned about an axis in its plane (full or partial, seams, poles);
 //! - `pcurve`: exact pcurves of curves lying on planes (shared by every builder).
 
 pub mod pcurve;
