@@ -343,11 +343,41 @@ pub(crate) fn flatten(g: &Geometry) -> Vec<DVec2> {
     }
 }
 
-/// Whether segments `ab` and `cd` cross properly (strictly on both sides).
-fn crosses(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> bool {
+/// Whether segments `ab` and `cd` meet (crossing, or touching at a point or along a part).
+fn meets(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> bool {
     let o = |p: DVec2, q: DVec2, r: DVec2| cross(q - p, r - p);
     let (d1, d2, d3, d4) = (o(a, b, c), o(a, b, d), o(c, d, a), o(c, d, b));
-    d1 * d2 < 0.0 && d3 * d4 < 0.0
+    if d1 == 0.0 && d2 == 0.0 {
+        // Collinear: overlap of the projections.
+        let u = b - a;
+        let (t0, t1) = ((c - a).dot(u), (d - a).dot(u));
+        return t0.max(t1) >= 0.0 && t0.min(t1) <= u.dot(u);
+    }
+    d1 * d2 <= 0.0 && d3 * d4 <= 0.0
+}
+
+/// Segment pairs of two polylines that meet, ignoring the end segments at their shared
+/// joints (ends within `tol`).
+fn polylines_meet(pa: &[DVec2], pb: &[DVec2], closed_a: bool, closed_b: bool, tol: f64) -> bool {
+    let (na, nb) = (pa.len() - 1, pb.len() - 1);
+    let mut skip: Vec<(usize, usize)> = Vec::new();
+    if !closed_a && !closed_b {
+        for (ia, qa) in [(0, pa[0]), (na - 1, pa[na])] {
+            for (ib, qb) in [(0, pb[0]), (nb - 1, pb[nb])] {
+                if qa.distance(qb) <= tol {
+                    skip.push((ia, ib));
+                }
+            }
+        }
+    }
+    for i in 0..na {
+        for j in 0..nb {
+            if !skip.contains(&(i, j)) && meets(pa[i], pa[i + 1], pb[j], pb[j + 1]) {
+                return true;
+            }
+        }
+    }
+    false
 }
 
 /// Whether `p` is inside the closed polygon `poly` (crossing number).
@@ -498,25 +528,21 @@ pub fn profile(entities: &[EntitySpec], opts: &ProfileOptions) -> Result<Profile
         return Err(ProfileError::Empty);
     }
     // Crossing test between every pair of curves of all loops.
-    let curves: Vec<(usize, Vec<DVec2>)> = loops
+    let curves: Vec<(usize, Vec<DVec2>, bool)> = loops
         .iter()
         .flat_map(|l| l.edges.iter())
-        .map(|&(i, _)| (i, flatten(&entities[i].geometry)))
+        .map(|&(i, _)| (i, flatten(&entities[i].geometry), ends(&entities[i].geometry).is_none()))
         .collect();
     for a in 0..curves.len() {
         for b in a + 1..curves.len() {
-            let (pa, pb) = (&curves[a].1, &curves[b].1);
-            for sa in pa.windows(2) {
-                for sb in pb.windows(2) {
-                    if crosses(sa[0], sa[1], sb[0], sb[1]) {
-                        let (x, y) = (&entities[curves[a].0].id, &entities[curves[b].0].id);
-                        let (x, y) = if x <= y { (x, y) } else { (y, x) };
-                        return Err(ProfileError::SelfIntersection {
-                            a: x.clone(),
-                            b: y.clone(),
-                        });
-                    }
-                }
+            let ((ia, pa, ca), (ib, pb, cb)) = (&curves[a], &curves[b]);
+            if polylines_meet(pa, pb, *ca, *cb, opts.join_tolerance) {
+                let (x, y) = (&entities[*ia].id, &entities[*ib].id);
+                let (x, y) = if x <= y { (x, y) } else { (y, x) };
+                return Err(ProfileError::SelfIntersection {
+                    a: x.clone(),
+                    b: y.clone(),
+                });
             }
         }
     }

@@ -235,6 +235,40 @@ impl Guard {
     }
 }
 
+/// Fraction of its starting size below which a length, radius or sweep counts as collapsing
+/// when the continuation stalls (the path ends at a topology change, not at a solver failure).
+const COLLAPSE_FRACTION: f64 = 0.01;
+
+/// The entity whose line length, radius or arc sweep has nearly vanished between `x0` and
+/// the last accepted state `x`, if any.
+fn collapsing(sys: &System, x0: &[f64], x: &[f64]) -> Option<(String, FlipKind)> {
+    let small = |now: f64, was: f64| now.abs() < COLLAPSE_FRACTION * was.abs();
+    for e in &sys.entities {
+        let (p, q) = (&x0[e.off..e.off + e.len], &x[e.off..e.off + e.len]);
+        let k = match e.kind {
+            Kind::Line => small((q[2] - q[0]).hypot(q[3] - q[1]), (p[2] - p[0]).hypot(p[3] - p[1]))
+                .then_some(FlipKind::LineReversed),
+            Kind::Circle => small(q[2], p[2]).then_some(FlipKind::RadiusCollapsed),
+            Kind::Arc => {
+                if small(q[2], p[2]) {
+                    Some(FlipKind::RadiusCollapsed)
+                } else {
+                    let (s0, s1) = (p[4] - p[3], q[4] - q[3]);
+                    (small(s1, s0) || small(TAU - s1, TAU - s0)).then_some(FlipKind::ArcSweep)
+                }
+            }
+            Kind::Ellipse | Kind::EllipticArc => {
+                (small(q[2], p[2]) || small(q[3], p[3])).then_some(FlipKind::RadiusCollapsed)
+            }
+            _ => None,
+        };
+        if let Some(k) = k {
+            return Some((e.id.clone(), k));
+        }
+    }
+    None
+}
+
 /// Residual per constraint (largest of its equations), unsatisfied ones only, largest first.
 fn constraint_residuals(sys: &System, f: &[f64], tol: f64) -> Vec<ConstraintResidual> {
     let mut per: BTreeMap<usize, f64> = BTreeMap::new();
@@ -352,7 +386,7 @@ pub fn solve(sketch: &Sketch, opts: &SolveOptions) -> Result<Solution, SolveErro
             last_flip = flip;
         }
         if ds <= min_ds {
-            if let Some((item, kind)) = last_flip {
+            if let Some((item, kind)) = last_flip.or_else(|| collapsing(&sys, &x0, &x)) {
                 return Err(SolveError::OrientationChange {
                     item,
                     kind,
