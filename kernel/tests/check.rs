@@ -16,58 +16,11 @@ use kernel::math::Frame;
 use kernel::topo::{EdgeId, FaceId};
 use kernel::{ops, Body, Tolerance};
 
+mod check_support;
+use check_support::{with_void, without_face};
+
 fn run(b: &Body) -> Report {
     check(b, &Tolerance::default())
-}
-
-/// A copy of `b` without face `drop` (its loops and coedges gone; every other entity and name
-/// kept with the same ids).
-fn without_face(b: &Body, drop: FaceId) -> Body {
-    let mut n = Body::new();
-    for v in &b.vertices {
-        n.add_vertex(v.point, v.tol);
-    }
-    for (i, e) in b.topo.edges.iter().enumerate() {
-        let g = &b.edges[i];
-        match &g.curve {
-            Some(c) => n.add_edge(c.clone(), g.range, e.start, e.end, g.tol),
-            None => n.add_degenerate_edge(e.start, g.range, g.tol),
-        };
-    }
-    for _ in &b.topo.shells {
-        n.topo.add_shell();
-    }
-    for f in b.topo.face_ids().filter(|&f| f != drop) {
-        let ft = b.topo.face(f);
-        let nf = n.add_face(
-            ft.shell,
-            b.surface(f).clone(),
-            ft.reversed,
-            b.face_name(f).clone(),
-        );
-        for &l in &ft.loops {
-            let uses = b
-                .topo
-                .lp(l)
-                .coedges
-                .iter()
-                .map(|&c| {
-                    (
-                        b.topo.coedge(c).edge,
-                        b.topo.coedge(c).reversed,
-                        b.pcurve(c).clone(),
-                    )
-                })
-                .collect();
-            n.add_loop(nf, uses);
-        }
-    }
-    for s in &b.topo.solids {
-        n.topo.add_solid(s.shells.clone());
-    }
-    n.names.edges = b.names.edges.clone();
-    n.names.vertices = b.names.vertices.clone();
-    n
 }
 
 fn face_edges(b: &Body, f: FaceId) -> Vec<EdgeId> {
@@ -320,4 +273,29 @@ fn round_primitives_are_valid() {
         let r = run(&b);
         assert!(r.findings.is_empty(), "{name}:\n{r}");
     }
+}
+
+#[test]
+fn void_must_face_into_itself() {
+    let tol = Tolerance::default();
+    let (outer, _) =
+        ops::make_box("box", glam::DVec3::ZERO, glam::DVec3::splat(10.0), &tol).unwrap();
+    let f = Frame {
+        origin: glam::DVec3::new(4.0, 5.0, 6.0),
+        ..Frame::WORLD
+    };
+    let (ball, _) = ops::make_sphere("ball", f, 3.0, &tol).unwrap();
+    let good = with_void(&outer, &ball, true);
+    let r = run(&good);
+    assert!(r.findings.is_empty(), "{r}");
+    let bad = with_void(&outer, &ball, false);
+    let r = run(&bad);
+    assert_eq!(r.findings.len(), 1, "{r}");
+    let x = &r.findings[0];
+    assert_eq!(x.entity, Entity::Shell(kernel::topo::ShellId::new(1)));
+    let FindingKind::Orientation(OrientationFinding::VoidOutward { volume }) = x.kind else {
+        panic!("{x}")
+    };
+    let exact = 4.0 / 3.0 * std::f64::consts::PI * 27.0;
+    assert!((volume - exact).abs() < 1e-9 * exact, "{volume}");
 }

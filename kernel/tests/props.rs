@@ -12,6 +12,8 @@ use kernel::math::Frame;
 use kernel::props::{face_area, mass_properties, MassProps, PropsOptions};
 use kernel::{ops, Body, Tolerance};
 
+mod check_support;
+
 /// The acceptance bound of issue 2.
 const REL: f64 = 1e-9;
 
@@ -328,6 +330,20 @@ fn torus_and_cone_closed_forms() {
     );
     assert!(rel(m.area, 4.0 * PI * PI * big * r) <= REL, "{}", m.area);
     assert!((m.centroid - f.origin).length() <= REL * big);
+    // Solid torus: I_axis = V (R² + 3 r² / 4), I_perp = V (R² / 2 + 5 r² / 8).
+    let v = 2.0 * PI * PI * big * r * r;
+    let local = DMat3::from_diagonal(DVec3::new(
+        v * (big * big / 2.0 + 5.0 * r * r / 8.0),
+        v * (big * big / 2.0 + 5.0 * r * r / 8.0),
+        v * (big * big + 0.75 * r * r),
+    ));
+    let rm = frame_matrix(&f);
+    let ic = rm * local * rm.transpose();
+    assert!(
+        mat_close(&m.inertia_centroid, &ic, max_abs(&ic), REL),
+        "{:?} vs {ic:?}",
+        m.inertia_centroid
+    );
     // Frustum r1 = 3, r2 = 1, h = 4: V = pi h (r1² + r1 r2 + r2²) / 3, lateral area
     // pi (r1 + r2) slant, centroid at h (r1² + 2 r1 r2 + 3 r2²) / (4 (r1² + r1 r2 + r2²)).
     let (r1, r2, h) = (3.0, 1.0, 4.0);
@@ -345,4 +361,48 @@ fn torus_and_cone_closed_forms() {
     );
     let zc = h * (r1 * r1 + 2.0 * r1 * r2 + 3.0 * r2 * r2) / (4.0 * (r1 * r1 + r1 * r2 + r2 * r2));
     assert!((m.centroid - (f.origin + f.z * zc)).length() <= REL * h);
+}
+
+#[test]
+fn box_with_spherical_void() {
+    // Volume, area, centroid and inertia subtract (area adds) exactly.
+    let tol = Tolerance::default();
+    let (corner, a) = (DVec3::new(-1.0, 2.0, 0.5), 10.0);
+    let (outer, _) = ops::make_box("box", corner, DVec3::splat(a), &tol).unwrap();
+    let (c2, r) = (corner + DVec3::new(4.0, 5.5, 6.0), 3.0);
+    let (ball, _) = ops::make_sphere(
+        "ball",
+        Frame {
+            origin: c2,
+            ..Frame::WORLD
+        },
+        r,
+        &tol,
+    )
+    .unwrap();
+    let m = props(&check_support::with_void(&outer, &ball, true));
+    let (v1, v2) = (a * a * a, 4.0 / 3.0 * PI * r.powi(3));
+    let g1 = corner + DVec3::splat(a / 2.0);
+    assert!(rel(m.volume, v1 - v2) <= REL, "{}", m.volume);
+    assert!(
+        rel(m.area, 6.0 * a * a + 4.0 * PI * r * r) <= REL,
+        "{}",
+        m.area
+    );
+    let g = (g1 * v1 - c2 * v2) / (v1 - v2);
+    assert!(
+        (m.centroid - g).length() <= REL * a,
+        "{} vs {g}",
+        m.centroid
+    );
+    let i1 = DMat3::from_diagonal(DVec3::splat(v1 * a * a / 6.0)) + shift_term(g1) * v1;
+    let i2 = DMat3::from_diagonal(DVec3::splat(0.4 * v2 * r * r)) + shift_term(c2) * v2;
+    let io = i1 - i2;
+    assert!(
+        mat_close(&m.inertia_origin, &io, max_abs(&io), REL),
+        "{:?} vs {io:?}",
+        m.inertia_origin
+    );
+    let ic = io - shift_term(g) * (v1 - v2);
+    assert!(mat_close(&m.inertia_centroid, &ic, max_abs(&ic), REL));
 }

@@ -87,49 +87,84 @@ fn check_face(ctx: &Ctx, f: FaceId, out: &mut Vec<Finding>) {
         });
     let size = (ext.1 - ext.0).max_element().max(1e-300);
     let eps = 1e-10 * size * size;
-    for (i, pa) in polys.iter().enumerate() {
-        for (j, pb) in polys.iter().enumerate().skip(i) {
-            let (na, nb) = (pa.len().saturating_sub(1), pb.len().saturating_sub(1));
-            let mut found: Option<DVec2> = None;
-            'outer: for x in 0..na {
-                let start = if i == j { x + 2 } else { 0 };
-                for y in start..nb {
-                    if i == j && x == 0 && y == na - 1 {
-                        continue; // first and last segments of a loop share a point
-                    }
-                    if let Some(at) = crosses(pa[x], pa[x + 1], pb[y], pb[y + 1], eps) {
-                        found = Some(at);
-                        break 'outer;
-                    }
-                }
+    // Sweep over segments sorted by their smallest u: only segments whose u ranges overlap
+    // are tested, so large faces (many holes) stay near n log n.
+    struct Seg {
+        lp: usize,
+        k: usize,
+        a: DVec2,
+        b: DVec2,
+        lo: f64,
+        hi: f64,
+    }
+    let mut segs: Vec<Seg> = Vec::new();
+    for (lp, pl) in polys.iter().enumerate() {
+        for k in 0..pl.len().saturating_sub(1) {
+            let (a, b) = (pl[k], pl[k + 1]);
+            segs.push(Seg {
+                lp,
+                k,
+                a,
+                b,
+                lo: a.x.min(b.x),
+                hi: a.x.max(b.x),
+            });
+        }
+    }
+    segs.sort_by(|x, y| x.lo.total_cmp(&y.lo));
+    let seg_count: Vec<usize> = polys.iter().map(|p| p.len().saturating_sub(1)).collect();
+    let adjacent = |x: &Seg, y: &Seg| {
+        if x.lp != y.lp {
+            return false;
+        }
+        let n = seg_count[x.lp];
+        let d = x.k.abs_diff(y.k);
+        d <= 1 || d == n - 1
+    };
+    // The first crossing per (loop, loop) pair, keyed in order for a deterministic report.
+    let mut found: std::collections::BTreeMap<(usize, usize), DVec2> = Default::default();
+    for (i, x) in segs.iter().enumerate() {
+        for y in &segs[i + 1..] {
+            if y.lo > x.hi {
+                break;
             }
-            if let Some(at) = found {
-                let kind = if i == j {
-                    SelfIntersectionFinding::WithinLoop { at: at.to_array() }
-                } else {
-                    SelfIntersectionFinding::BetweenLoops {
-                        other: loops[j],
-                        at: at.to_array(),
-                    }
-                };
-                let msg = if i == j {
-                    format!("loop crosses itself near ({}, {})", at.x, at.y)
-                } else {
-                    format!(
-                        "loop crosses {} near ({}, {})",
-                        ctx.name(Entity::Loop(loops[j])),
-                        at.x,
-                        at.y
-                    )
-                };
-                out.push(ctx.finding(
-                    FindingKind::SelfIntersection(kind),
-                    Severity::Error,
-                    Entity::Loop(loops[i]),
-                    msg,
-                ));
+            if adjacent(x, y) {
+                continue;
+            }
+            let key = (x.lp.min(y.lp), x.lp.max(y.lp));
+            if found.contains_key(&key) {
+                continue;
+            }
+            if let Some(at) = crosses(x.a, x.b, y.a, y.b, eps) {
+                found.insert(key, at);
             }
         }
+    }
+    for ((i, j), at) in found {
+        let kind = if i == j {
+            SelfIntersectionFinding::WithinLoop { at: at.to_array() }
+        } else {
+            SelfIntersectionFinding::BetweenLoops {
+                other: loops[j],
+                at: at.to_array(),
+            }
+        };
+        let msg = if i == j {
+            format!("loop crosses itself near ({}, {})", at.x, at.y)
+        } else {
+            format!(
+                "loop crosses {} near ({}, {})",
+                ctx.name(Entity::Loop(loops[j])),
+                at.x,
+                at.y
+            )
+        };
+        out.push(ctx.finding(
+            FindingKind::SelfIntersection(kind),
+            Severity::Error,
+            Entity::Loop(loops[i]),
+            msg,
+        ));
     }
 }
 
@@ -167,6 +202,23 @@ mod tests {
         assert!(
             (at[0] - 2.0 / 3.0).abs() < 1e-12 && (at[1] - 1.0).abs() < 1e-12,
             "{at:?}"
+        );
+    }
+
+    #[test]
+    fn hole_crossing_the_outer_loop_is_found() {
+        // Give the cylinder's top face a hole: a copy of its circle moved by half a radius,
+        // traversed clockwise. The two circles cross.
+        let mut b = cylinder();
+        let top = FaceId::new(2);
+        let c0 = b.topo.lp(b.topo.face(top).loops[0]).coedges[0];
+        let e = b.topo.coedge(c0).edge;
+        let pc = b.pcurves[c0.index()].translated(DVec2::new(1.0, 0.0));
+        let hole = b.add_loop(top, vec![(e, true, pc)]);
+        let f = run(&b, check);
+        assert_eq!(f.len(), 1, "{f:?}");
+        assert!(
+            matches!(f[0].kind, FindingKind::SelfIntersection(SelfIntersectionFinding::BetweenLoops { other, .. }) if other == hole)
         );
     }
 
