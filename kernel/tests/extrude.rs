@@ -590,7 +590,7 @@ mod laws {
         #[test]
         fn random_plates(w in 5.0..100.0f64, h in 5.0..100.0f64, k in 0usize..4, rf in 0.1..0.4f64,
                          o in (-50.0..50.0f64, -50.0..50.0f64, -50.0..50.0f64),
-                         theta in 0.0..3.1f64, phi in 0.0..6.28f64, spin in 0.0..6.28f64,
+                         theta in 0.0..3.1f64, phi in 0.0..std::f64::consts::TAU, spin in 0.0..std::f64::consts::TAU,
                          kind in 0usize..3, d in 0.5..30.0f64, back in 0.1..10.0f64) {
             let cell = w / k.max(1) as f64;
             let r = rf * cell.min(h);

@@ -174,7 +174,7 @@ mod laws {
             let (b, vol) = part();
             let mut m = DAffine3::from_translation(DVec3::new(t.0, t.1, t.2)) * DAffine3::from_axis_angle(axis.normalize(), angle);
             if mirrored {
-                m = m * mirror_map(&Plane { frame: Frame::from_z(DVec3::new(1.0, 2.0, 3.0), axis).unwrap() });
+                m *= mirror_map(&Plane { frame: Frame::from_z(DVec3::new(1.0, 2.0, 3.0), axis).unwrap() });
             }
             let moved = transformed(&b, &m, &tol()).unwrap();
             assert_valid(&moved, 4);

@@ -192,8 +192,7 @@ fn check_curve(s: &ProfileSegment, tol: &Tolerance) -> Result<(), ProfileDefect>
             }
         }
         Curve2::Ellipse { center, x, y, major, minor } => {
-            if !center.is_finite()
-                || !(major.is_finite() && minor.is_finite())
+            if !(center.is_finite() && major.is_finite() && minor.is_finite())
                 || *major <= tol.linear
                 || *minor <= tol.linear
             {
@@ -214,7 +213,7 @@ fn check_curve(s: &ProfileSegment, tol: &Tolerance) -> Result<(), ProfileDefect>
             if n.degree == 0 || n.ctrl.len() <= n.degree || n.knots.len() != n.ctrl.len() + n.degree + 1 {
                 return bad("knot vector length does not match control points and degree");
             }
-            if n.knots.windows(2).any(|w| !(w[1] >= w[0])) || n.knots.iter().any(|k| !k.is_finite()) {
+            if n.knots.iter().any(|k| !k.is_finite()) || n.knots.windows(2).any(|w| w[1] < w[0]) {
                 return bad("knots are not finite and non-decreasing");
             }
             if n.ctrl.iter().any(|p| !p.is_finite()) {

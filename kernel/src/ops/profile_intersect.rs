@@ -285,7 +285,7 @@ fn refine(a: &ProfileSegment, b: &ProfileSegment, mut s: f64, mut t: f64) -> (f6
         let mu = 1e-12 * (g11 + g22);
         let (r1, r2) = (-ja.dot(f), -jb.dot(f));
         let det = (g11 + mu) * (g22 + mu) - g12 * g12;
-        if !(det.abs() > 0.0) || !det.is_finite() {
+        if det == 0.0 || !det.is_finite() {
             break;
         }
         let ds = (r1 * (g22 + mu) - g12 * r2) / det;
