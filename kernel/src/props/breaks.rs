@@ -17,6 +17,10 @@ use crate::geom::{Curve, Curve2, Interval, Surface};
 /// third moments on a sphere) is integrated to ~1e-16 relative by a 12-point rule.
 pub const ANGLE_STEP: f64 = FRAC_PI_4;
 
+/// The most cuts of one interval by a uniform step; beyond it (a parameter range of many
+/// thousand turns, which no valid face has) the interval is left whole.
+pub const MAX_CUTS: usize = 100_000;
+
 /// Break points of an integrand along one parameter.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Breaks {
@@ -32,10 +36,14 @@ impl Breaks {
     /// The cut points strictly inside `(a, b)` (`a < b`), sorted, with each resulting piece
     /// further split into `refine` equal parts.
     pub fn cuts(&self, a: f64, b: f64, refine: usize) -> Vec<f64> {
+        if !(a.is_finite() && b.is_finite() && b > a) {
+            return Vec::new(); // nothing to cut (and no endless loop on NaN)
+        }
         let eps = 1e-13 * (b - a).abs().max(a.abs()).max(b.abs()).max(1.0);
         let mut pts = vec![a];
         match self {
             Breaks::None => {}
+            Breaks::Uniform(step) if !(*step > 0.0) || (b - a) / step > MAX_CUTS as f64 => {}
             Breaks::Uniform(step) => {
                 let k0 = (a / step).floor() as i64 + 1;
                 let mut k = k0;
@@ -245,6 +253,11 @@ mod tests {
         let p = pieces(&b, 1.0, 0.0, 1);
         assert_eq!(p, vec![(1.0, 0.5), (0.5, 0.0)]);
         assert!(pieces(&Breaks::None, 2.0, 2.0, 3).is_empty());
+        // Non-finite ends give no cuts rather than an endless loop.
+        assert!(Breaks::Uniform(FRAC_PI_4).cuts(f64::NAN, 1.0, 1).is_empty());
+        assert!(Breaks::Uniform(FRAC_PI_4)
+            .cuts(0.0, f64::INFINITY, 1)
+            .is_empty());
     }
 
     #[test]

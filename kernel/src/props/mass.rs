@@ -338,5 +338,16 @@ mod tests {
             ));
         }
         assert!(mass_properties(&Body::new(), &PropsOptions::default()).is_err());
+        // Non-finite geometry gives an error, not a hang or a NaN result.
+        let mut nan = b.clone();
+        if let crate::geom::Surface::Plane(p) = &mut nan.surfaces[0] {
+            p.frame.origin.x = f64::NAN;
+        }
+        let pc = &mut nan.pcurves[0];
+        *pc = pc.translated(glam::DVec2::new(f64::NAN, 0.0));
+        assert!(matches!(
+            mass_properties(&nan, &PropsOptions::default()),
+            Err(KernelError::Degenerate(_))
+        ));
     }
 }
