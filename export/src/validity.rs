@@ -4,8 +4,9 @@
 //! These are the rules a reader relies on to rebuild a closed shell: every solid has a shell
 //! with faces, every face has non-empty loops whose coedges chain end to start, every
 //! non-degenerate edge has a 3D curve and is used exactly twice with opposite senses, vertices
-//! lie on their edges' curve ends, and all coordinates are finite. `kernel::check` (being
-//! written) will add geometric rules; writers will call it too once it exists.
+//! lie on their edges' curve ends, and all coordinates are finite. When these hold,
+//! `kernel::check` runs its full rule set (pcurve fit, loop orientation, self-intersection...)
+//! and any error finding refuses the body too.
 
 use kernel::geom::Curve;
 use kernel::{Body, Tolerance};
@@ -20,9 +21,13 @@ const MAX_FINDINGS: usize = 8;
 /// # Errors
 /// `InvalidSolid` with the findings when any rule fails.
 pub fn ensure_valid(part: &str, body: &Body, tol: &Tolerance) -> Result<()> {
-    let findings = findings(body, tol);
+    let mut findings = findings(body, tol);
     if findings.is_empty() {
-        return Ok(());
+        let report = kernel::check::check(body, tol);
+        if report.is_valid() {
+            return Ok(());
+        }
+        findings = report.errors().map(|f| f.to_string()).collect();
     }
     let n = findings.len();
     let mut text = findings

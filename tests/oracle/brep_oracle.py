@@ -108,11 +108,19 @@ def analyse(shape):
     out["max_tol_edge"] = maxtol("edges", lambda s: BRep_Tool.Tolerance_s(TopoDS.Edge_s(s)))
     out["max_tol_vertex"] = maxtol("vertices", lambda s: BRep_Tool.Tolerance_s(TopoDS.Vertex_s(s)))
     st = {}
+    by_type = {}
     fm = maps["faces"]
     for i in range(1, fm.Extent() + 1):
-        t = name(BRepAdaptor_Surface(TopoDS.Face_s(fm.FindKey(i))).GetType(), "GeomAbs_")
+        face = TopoDS.Face_s(fm.FindKey(i))
+        t = name(BRepAdaptor_Surface(face).GetType(), "GeomAbs_")
         st[t] = st.get(t, 0) + 1
+        fp = GProp_GProps()
+        BRepGProp.SurfaceProperties_s(face, fp)
+        by_type[t] = by_type.get(t, 0.0) + fp.Mass()
     out["surface_types"] = st
+    # GProp's area is accurate on elementary surfaces; on swept and B-spline surfaces it has
+    # errors near 1e-4 (measured on an extruded ellipse), so tests compare per type.
+    out["area_by_type"] = by_type
     ct = {}
     em = maps["edges"]
     for i in range(1, em.Extent() + 1):
@@ -153,9 +161,25 @@ def sew(shape, tol):
     b = BRep_Builder()
     b.MakeCompound(comp)
     open_shells = 0
+    shells = []
     exp = TopExp_Explorer(sewed, TopAbs_SHELL)
     while exp.More():
-        shell = TopoDS.Shell_s(exp.Current())
+        shells.append(TopoDS.Shell_s(exp.Current()))
+        exp.Next()
+    # Faces sewing left outside any shell (a single closed face such as a full sphere is
+    # returned as a face): put them in one shell and let the closure test decide.
+    from OCP.TopAbs import TopAbs_FACE
+    from OCP.TopoDS import TopoDS_Shell
+    loose = TopExp_Explorer(sewed, TopAbs_FACE, TopAbs_SHELL)
+    if loose.More():
+        extra = TopoDS_Shell()
+        b.MakeShell(extra)
+        while loose.More():
+            b.Add(extra, loose.Current())
+            loose.Next()
+        extra.Closed(BRep_Tool.IsClosed_s(extra))
+        shells.append(extra)
+    for shell in shells:
         if BRep_Tool.IsClosed_s(shell):
             ms = BRepBuilderAPI_MakeSolid(shell)
             fix = ShapeFix_Solid(ms.Solid())
@@ -164,7 +188,6 @@ def sew(shape, tol):
         else:
             open_shells += 1
             b.Add(comp, shell)
-        exp.Next()
     info["open_shells"] = open_shells
     return info, comp
 

@@ -330,7 +330,7 @@ pub fn surface(g: &mut Iges, s: &Surface, uv: UvBox, fields: DeFields) -> Result
             (
                 198,
                 1,
-                vec![o.to_string(), big, r, a.to_string(), x.to_string()],
+                vec![o.to_string(), a.to_string(), big, r, x.to_string()],
             )
         }
         Surface::Revolution(rv) => {

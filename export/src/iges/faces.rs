@@ -32,7 +32,15 @@ fn write_face(g: &mut Iges, body: &Body, f: FaceId, extras: &FaceExtras) -> Resu
     let face = t.face(f);
     let (surf, _) = surface(g, body.surface(f), super::face_uv_box(body, f), DEPENDENT)?;
     let mut bounds = Vec::with_capacity(face.loops.len());
-    for &l in &face.loops {
+    // A face covering its whole closed surface (a full sphere: only seams and poles in its
+    // loops) is untrimmed: 144 with N1 = 0 uses the surface's own boundary.
+    let whole = face.loops.iter().all(|&l| {
+        t.lp(l).coedges.iter().all(|&c| {
+            let e = t.coedge(c).edge;
+            t.edge(e).degenerate || t.edge(e).coedges.iter().all(|&o| t.coedge_face(o) == f)
+        })
+    });
+    for &l in face.loops.iter().filter(|_| !whole) {
         let mut uses: Vec<(kernel::topo::EdgeId, bool)> = t
             .lp(l)
             .coedges

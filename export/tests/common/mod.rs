@@ -1,0 +1,309 @@
+//! Shared helpers for the exporter tests: our own reference values for a body, and a driver
+//! that reads many files back with OpenCascade (tests/oracle/brep_oracle.py) in ONE child
+//! Python process. A missing oracle environment fails the test (never skips).
+#![allow(dead_code)]
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+use kernel::geom::{Curve, Surface};
+use kernel::math::DVec3;
+use kernel::Body;
+use serde_json::Value;
+
+/// The oracle interpreter: `RECAD_ORACLE_PYTHON` or the venv made by scripts/setup-oracle.sh.
+pub fn oracle_python() -> PathBuf {
+    if let Ok(p) = std::env::var("RECAD_ORACLE_PYTHON") {
+        return PathBuf::from(p);
+    }
+    let home = std::env::var("HOME").expect("HOME is set");
+    PathBuf::from(home).join(".cache/recad/oracle-venv/bin/python")
+}
+
+pub fn repo_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("workspace root")
+        .to_path_buf()
+}
+
+/// Reads every `(path, sew tolerance)` back in one OpenCascade process; one JSON per file.
+pub fn read_back(files: &[(PathBuf, Option<f64>)]) -> Vec<Value> {
+    let py = oracle_python();
+    assert!(
+        py.exists(),
+        "oracle python {py:?} missing: run scripts/setup-oracle.sh (or set RECAD_ORACLE_PYTHON)"
+    );
+    let script = repo_root().join("tests/oracle/brep_oracle.py");
+    let req = serde_json::json!({
+        "files": files.iter().map(|(p, s)| serde_json::json!({"path": p, "sew": s})).collect::<Vec<_>>()
+    });
+    let mut child = Command::new(&py)
+        .arg(&script)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("start the oracle");
+    child
+        .stdin
+        .take()
+        .expect("stdin")
+        .write_all(req.to_string().as_bytes())
+        .expect("send request");
+    let out = child.wait_with_output().expect("oracle output");
+    let text = String::from_utf8_lossy(&out.stdout);
+    let results: Vec<Value> = text
+        .lines()
+        .filter_map(|l| l.strip_prefix("RESULT "))
+        .map(|l| serde_json::from_str(l).expect("oracle JSON"))
+        .collect();
+    assert!(
+        text.lines().any(|l| l == "DONE") && results.len() == files.len(),
+        "oracle died (status {:?}) after {} of {} files; stderr:\n{}",
+        out.status,
+        results.len(),
+        files.len(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    results
+}
+
+/// Our own mass properties and box for a body.
+#[derive(Clone, Copy, Debug)]
+pub struct Ours {
+    pub volume: f64,
+    pub area: f64,
+    pub centroid: DVec3,
+    pub min: DVec3,
+    pub max: DVec3,
+}
+
+/// `kernel::props` for volume, area and centroid; the box from the edges (`Body::bbox`), which
+/// is exact for bodies whose faces do not bulge beyond their edges.
+pub fn ours(body: &Body) -> Ours {
+    let m = kernel::props::mass_properties(body, &kernel::props::PropsOptions::default())
+        .expect("mass properties");
+    let b = body.bbox();
+    Ours {
+        volume: m.volume,
+        area: m.area,
+        centroid: m.centroid,
+        min: b.min,
+        max: b.max,
+    }
+}
+
+/// Whether every face of the body is bounded by its edges in 3D (no sphere/torus bulge), so
+/// `Body::bbox` is the exact box.
+pub fn edge_box_is_exact(body: &Body) -> bool {
+    body.surfaces.iter().all(|s| {
+        matches!(
+            s,
+            Surface::Plane(_) | Surface::Cylinder(_) | Surface::Cone(_)
+        )
+    }) && body
+        .edges
+        .iter()
+        .all(|e| !matches!(e.curve, Some(Curve::Nurbs(_))))
+}
+
+/// OpenCascade's name of a surface kind.
+pub fn occ_surface_name(s: &Surface) -> &'static str {
+    match s {
+        Surface::Plane(_) => "Plane",
+        Surface::Cylinder(_) => "Cylinder",
+        Surface::Cone(_) => "Cone",
+        Surface::Sphere(_) => "Sphere",
+        Surface::Torus(_) => "Torus",
+        Surface::Nurbs(_) => "BSplineSurface",
+        Surface::Revolution(_) => "SurfaceOfRevolution",
+        Surface::Extrusion(_) => "SurfaceOfExtrusion",
+    }
+}
+
+/// Surface types on which OpenCascade's GProp area is exact to ~1e-12 (elementary surfaces).
+pub const GPROP_EXACT_AREA: [&str; 5] = ["Plane", "Cylinder", "Cone", "Sphere", "Torus"];
+
+/// Relative area error allowed for GProp on swept and B-spline faces: measured 9.5e-5 on the
+/// extruded ellipse's side (GProp 161.1130 against the closed form 161.0918, while a 1e-4
+/// mesh of the same read-back face gives 161.09 from below): an OpenCascade integration limit.
+pub const GPROP_SWEPT_AREA_REL: f64 = 2e-4;
+
+/// Our face areas summed per OpenCascade surface-type name.
+pub fn area_by_type(body: &Body) -> std::collections::BTreeMap<String, f64> {
+    let mut m = std::collections::BTreeMap::new();
+    for fid in body.topo.face_ids() {
+        let a = kernel::props::face_area(body, fid).expect("face area");
+        *m.entry(occ_surface_name(body.surface(fid)).to_string())
+            .or_insert(0.0) += a;
+    }
+    m
+}
+
+/// OpenCascade's surface-type names for our surfaces, counted per face.
+pub fn expected_surface_types(body: &Body) -> std::collections::BTreeMap<String, u64> {
+    let mut m = std::collections::BTreeMap::new();
+    for s in &body.surfaces {
+        *m.entry(occ_surface_name(s).to_string()).or_insert(0) += 1;
+    }
+    m
+}
+
+/// OpenCascade's curve-type names for our non-degenerate edges.
+pub fn expected_curve_types(body: &Body) -> std::collections::BTreeMap<String, u64> {
+    let mut m = std::collections::BTreeMap::new();
+    for e in body.edges.iter().filter_map(|e| e.curve.as_ref()) {
+        let k = match e {
+            Curve::Line(_) => "Line",
+            Curve::Circle(_) => "Circle",
+            Curve::Ellipse(_) => "Ellipse",
+            Curve::Nurbs(_) => "BSplineCurve",
+        };
+        *m.entry(k.to_string()).or_insert(0) += 1;
+    }
+    m
+}
+
+pub fn histogram(v: &Value, skip: &str) -> std::collections::BTreeMap<String, u64> {
+    v.as_object()
+        .map(|o| {
+            o.iter()
+                .filter(|(k, _)| k.as_str() != skip)
+                .map(|(k, n)| (k.clone(), n.as_u64().unwrap_or(0)))
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+pub fn f(v: &Value, key: &str) -> f64 {
+    v[key].as_f64().unwrap_or(f64::NAN)
+}
+
+pub fn vec3(v: &Value) -> DVec3 {
+    DVec3::new(
+        v[0].as_f64().unwrap_or(f64::NAN),
+        v[1].as_f64().unwrap_or(f64::NAN),
+        v[2].as_f64().unwrap_or(f64::NAN),
+    )
+}
+
+/// Asserts a read-back shape (`r`, already the sewn one for face sets) is one valid closed
+/// solid equal to `ours` within `rel` (relative; positions relative to the box diagonal).
+pub fn assert_solid_matches(
+    label: &str,
+    r: &Value,
+    ours: &Ours,
+    body: &Body,
+    rel: f64,
+    exact_box: bool,
+) {
+    assert_eq!(
+        r["counts"]["solids"].as_u64(),
+        Some(1),
+        "{label}: solids {}",
+        r["counts"]
+    );
+    assert_eq!(
+        r["valid"].as_bool(),
+        Some(true),
+        "{label}: BRepCheck invalid"
+    );
+    assert_eq!(
+        r["all_shells_closed"].as_bool(),
+        Some(true),
+        "{label}: open shell"
+    );
+    assert_eq!(r["free_edges"].as_u64(), Some(0), "{label}: free edges");
+    assert!(
+        f(r, "max_tol_edge") <= 1e-6,
+        "{label}: edge tolerance {}",
+        f(r, "max_tol_edge")
+    );
+    let diag = (ours.max - ours.min).length();
+    let close = |a: f64, b: f64, scale: f64| (a - b).abs() <= rel * scale;
+    assert!(
+        close(f(r, "volume"), ours.volume, ours.volume.abs()),
+        "{label}: volume {} vs ours {}",
+        f(r, "volume"),
+        ours.volume
+    );
+    // Area per surface type: elementary types at `rel`, swept / B-spline ones at GProp's limit.
+    let theirs = &r["area_by_type"];
+    for (t, a) in area_by_type(body) {
+        let tol = if GPROP_EXACT_AREA.contains(&t.as_str()) {
+            rel
+        } else {
+            rel.max(GPROP_SWEPT_AREA_REL)
+        };
+        let b = f(theirs, &t);
+        assert!(
+            (b - a).abs() <= tol * a,
+            "{label}: area of {t} faces {b} vs ours {a} (rel {:e})",
+            (b - a) / a
+        );
+    }
+    if area_by_type(body)
+        .keys()
+        .all(|t| GPROP_EXACT_AREA.contains(&t.as_str()))
+    {
+        assert!(
+            close(f(r, "area"), ours.area, ours.area),
+            "{label}: area {} vs ours {}",
+            f(r, "area"),
+            ours.area
+        );
+    }
+    let c = vec3(&r["centroid"]);
+    assert!(
+        c.distance(ours.centroid) <= rel * diag,
+        "{label}: centroid {c} vs ours {}",
+        ours.centroid
+    );
+    if exact_box {
+        let b = &r["bbox"];
+        let (lo, hi) = (
+            DVec3::new(
+                b[0].as_f64().unwrap(),
+                b[1].as_f64().unwrap(),
+                b[2].as_f64().unwrap(),
+            ),
+            DVec3::new(
+                b[3].as_f64().unwrap(),
+                b[4].as_f64().unwrap(),
+                b[5].as_f64().unwrap(),
+            ),
+        );
+        assert!(
+            lo.distance(ours.min) <= rel * diag && hi.distance(ours.max) <= rel * diag,
+            "{label}: box {lo} {hi} vs ours {} {}",
+            ours.min,
+            ours.max
+        );
+    }
+}
+
+/// Asserts the reader saw no failures, the file's units are millimetres.
+pub fn assert_read_clean(label: &str, r: &Value) {
+    assert_eq!(r["ok"].as_bool(), Some(true), "{label}: {}", r["error"]);
+    let rd = &r["reader"];
+    assert_eq!(
+        rd["load"]["fails"].as_u64(),
+        Some(0),
+        "{label}: load fails {}",
+        rd["load"]
+    );
+    assert_eq!(
+        rd["transfer"]["fails"].as_u64(),
+        Some(0),
+        "{label}: transfer fails {}",
+        rd["transfer"]
+    );
+    let u = &rd["units"];
+    let mm = u["length"].get(0).and_then(|s| s.as_str()) == Some("millimetre")
+        || (u["flag"].as_u64() == Some(2)
+            && u["name"].as_str() == Some("MM")
+            && u["to_mm"].as_f64() == Some(1.0));
+    assert!(mm, "{label}: units {u}");
+}
