@@ -79,6 +79,26 @@ impl Extent {
 ///
 /// # Errors
 /// `BadProfile` from validation, `InvalidParameter` for a non-finite or zero-length extent.
+///
+/// # Examples
+/// ```
+/// use kernel::geom::{Curve2, Interval};
+/// use kernel::math::{DVec2, Frame};
+/// use kernel::ops::{extrude, Extent, Profile, ProfileLoop, ProfileSegment};
+/// use kernel::Tolerance;
+///
+/// let circle = ProfileSegment {
+///     source: "sk1.c1".into(),
+///     curve: Curve2::circle_ccw(DVec2::ZERO, 2.0),
+///     range: Interval::new(0.0, std::f64::consts::TAU),
+/// };
+/// let outer = ProfileLoop { segments: vec![circle] };
+/// let profile = Profile { id: "sk1".into(), plane: Frame::WORLD, outer, holes: vec![] };
+/// let (body, _history) = extrude("pad1", &profile, Extent::Distance(5.0), &Tolerance::default())?;
+/// assert_eq!(body.face_count(), 3);
+/// assert!(body.names.faces.iter().any(|n| n.to_string() == "pad1.side(sk1.c1)"));
+/// # Ok::<(), kernel::KernelError>(())
+/// ```
 pub fn extrude(feature: &str, profile: &Profile, extent: Extent, tol: &Tolerance) -> Result<(Body, History)> {
     extrude_along(feature, profile, profile.plane.z, extent, tol)
 }

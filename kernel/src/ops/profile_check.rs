@@ -414,3 +414,61 @@ fn check_nesting(loops: &[ProfileLoop]) -> Result<(), ProfileDefect> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::Frame;
+
+    fn line(src: &str, a: DVec2, b: DVec2) -> ProfileSegment {
+        ProfileSegment { source: src.into(), curve: Curve2::line(a, b - a), range: Interval::new(0.0, 1.0) }
+    }
+
+    #[test]
+    fn orientation_is_normalised_and_sources_kept() {
+        // Outer given clockwise, hole given counter-clockwise: both must be flipped.
+        let v = DVec2::new;
+        let outer = ProfileLoop {
+            segments: vec![
+                line("o1", v(0.0, 0.0), v(0.0, 4.0)),
+                line("o2", v(0.0, 4.0), v(5.0, 4.0)),
+                line("o3", v(5.0, 4.0), v(5.0, 0.0)),
+                line("o4", v(5.0, 0.0), v(0.0, 0.0)),
+            ],
+        };
+        let hole = ProfileLoop {
+            segments: vec![ProfileSegment {
+                source: "h1".into(),
+                curve: Curve2::circle_ccw(v(2.5, 2.0), 1.0),
+                range: Interval::new(0.0, std::f64::consts::TAU),
+            }],
+        };
+        let p = Profile { id: "p".into(), plane: Frame::WORLD, outer, holes: vec![hole] };
+        let vp = validate(&p, &Tolerance::default()).unwrap();
+        let n = vp.profile();
+        let signed = |l: &ProfileLoop| l.segments.iter().map(pg::green_area).sum::<f64>();
+        assert!((signed(&n.outer) - 20.0).abs() < 1e-12);
+        assert!((signed(&n.holes[0]) + std::f64::consts::PI).abs() < 1e-12);
+        let sources: Vec<&str> = n.outer.segments.iter().map(|s| s.source.as_str()).collect();
+        assert_eq!(sources, ["o4", "o3", "o2", "o1"]);
+        assert!((vp.area() - (20.0 - std::f64::consts::PI)).abs() < 1e-12);
+        // The chain still closes after reversal.
+        for i in 0..4 {
+            assert!(n.outer.segments[i].end().distance(n.outer.segments[(i + 1) % 4].start()) < 1e-12);
+        }
+    }
+
+    #[test]
+    fn winding_number_of_a_circle() {
+        let lp = ProfileLoop {
+            segments: vec![ProfileSegment {
+                source: "c".into(),
+                curve: Curve2::circle_ccw(DVec2::ZERO, 1.0),
+                range: Interval::new(0.0, std::f64::consts::TAU),
+            }],
+        };
+        assert_eq!(winding_number(&lp, DVec2::new(0.999, 0.0)), 1);
+        assert_eq!(winding_number(&lp, DVec2::new(1.001, 0.0)), 0);
+        assert_eq!(winding_number(&lp.reversed(), DVec2::new(0.0, 0.5)), -1);
+    }
+}
