@@ -1,0 +1,74 @@
+//! FreeCAD 0.20 (Debian, its own OpenCascade 7.6) as a second reader: every catalogue solid
+//! written as STEP, IGES 186 and IGES 144 reads with `Part.read` as one valid closed solid
+//! whose volume equals `kernel::props` within 1e-6 relative. All files go through one
+//! `freecadcmd` process. freecadcmd missing (scripts/setup-freecad.sh) fails the test.
+
+mod common;
+
+use std::process::Command;
+
+use export::{ExportOptions, IgesMode, Part};
+
+fn freecadcmd() -> std::path::PathBuf {
+    for name in ["freecadcmd", "FreeCADCmd"] {
+        if let Some(p) = std::env::var_os("PATH")
+            .and_then(|path| std::env::split_paths(&path).map(|d| d.join(name)).find(|p| p.exists()))
+        {
+            return p;
+        }
+    }
+    panic!("freecadcmd not found: run scripts/setup-freecad.sh");
+}
+
+#[test]
+fn catalogue_reads_in_freecad_as_the_same_solid() {
+    let exe = freecadcmd();
+    let fixtures = kernel::fixtures::catalogue().expect("catalogue");
+    let dir = tempfile::tempdir().unwrap();
+    let mut files = Vec::new();
+    for fx in &fixtures {
+        let part = [Part::new(fx.name, &fx.body)];
+        let step = dir.path().join(format!("{}.step", fx.name));
+        export::write_step(&part, &step, &ExportOptions::default()).unwrap();
+        let igs = dir.path().join(format!("{}.igs", fx.name));
+        export::write_iges(&part, &igs, &ExportOptions::default()).unwrap();
+        let faces = dir.path().join(format!("{}_faces.igs", fx.name));
+        export::write_iges(&part, &faces, &ExportOptions { iges_mode: IgesMode::Faces, ..Default::default() }).unwrap();
+        files.extend([step, igs, faces]);
+    }
+    let list = dir.path().join("list.json");
+    std::fs::write(&list, serde_json::to_string(&files).unwrap()).unwrap();
+    let home = tempfile::tempdir().unwrap();
+    let script = common::repo_root().join("tests/oracle/fc_reader.py");
+    let out = Command::new(exe)
+        .arg(&script)
+        .env("FC_READER_LIST", &list)
+        .env("HOME", home.path())
+        .current_dir(home.path())
+        .output()
+        .expect("run freecadcmd");
+    let text = String::from_utf8_lossy(&out.stdout);
+    let results: Vec<serde_json::Value> =
+        text.lines().filter_map(|l| l.strip_prefix("RESULT ")).map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert!(
+        results.len() == files.len() && text.lines().any(|l| l == "DONE"),
+        "freecadcmd gave {} of {} results; stderr: {}",
+        results.len(),
+        files.len(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for (k, fx) in fixtures.iter().enumerate() {
+        let ours = common::ours(&fx.body);
+        for (j, kind) in ["step", "iges186", "iges144"].iter().enumerate() {
+            let r = &results[3 * k + j];
+            let label = format!("{} ({kind}, FreeCAD)", fx.name);
+            assert_eq!(r["ok"].as_bool(), Some(true), "{label}: {}", r["error"]);
+            assert_eq!(r["solids"].as_u64(), Some(1), "{label}: {r}");
+            assert_eq!(r["valid"].as_bool(), Some(true), "{label}: invalid");
+            assert_eq!(r["closed"].as_bool(), Some(true), "{label}: open");
+            let v = common::f(r, "volume");
+            assert!((v - ours.volume).abs() <= 1e-6 * ours.volume, "{label}: volume {v} vs ours {}", ours.volume);
+            println!("{label}: volume {v:.12} (ours {:.12})", ours.volume);
+        }
+    }
+}
