@@ -1,0 +1,164 @@
+//! Principal axes by PCA: the eigenvectors e1, e2, e3 of the covariance, least variance first
+//! (e1 is the normal of the best-fit plane, e3 the longest direction), and the rigid placement
+//! that puts a cloud on the coordinate planes (e3 -> X, e2 -> Y, e1 -> Z, centroid -> origin).
+//!
+//! Signs are fixed by the data, not by the eigen-solver: e3 and e2 point towards the side of
+//! larger third moment (the heavier tail), and e1 = e3 x e2 keeps the frame right-handed, so a
+//! rotated copy of a cloud gets the rotated axes.
+
+use crate::error::{ReconError, Result};
+use glam::{DAffine3, DMat3, DVec3};
+
+/// Eigen-decomposition of a symmetric 3x3 matrix: eigenvalues ascending, unit eigenvectors.
+pub fn symmetric_eigen(m: DMat3) -> ([f64; 3], [DVec3; 3]) {
+    let a = nalgebra::Matrix3::from_fn(|r, c| m.col(c)[r]);
+    let e = nalgebra::SymmetricEigen::new(a);
+    let mut order = [0usize, 1, 2];
+    order.sort_by(|&i, &j| e.eigenvalues[i].total_cmp(&e.eigenvalues[j]));
+    let vals = order.map(|i| e.eigenvalues[i]);
+    let vecs = order.map(|i| {
+        let c = e.eigenvectors.column(i);
+        DVec3::new(c[0], c[1], c[2]).normalize_or_zero()
+    });
+    (vals, vecs)
+}
+
+/// Centroid and covariance (divided by n) of a set of points.
+pub fn covariance(points: impl Iterator<Item = DVec3> + Clone) -> Option<(DVec3, DMat3)> {
+    let (n, sum) = points
+        .clone()
+        .fold((0usize, DVec3::ZERO), |(n, s), p| (n + 1, s + p));
+    if n == 0 {
+        return None;
+    }
+    let c = sum / n as f64;
+    let mut m = [0.0f64; 6];
+    for p in points {
+        let d = p - c;
+        m[0] += d.x * d.x;
+        m[1] += d.x * d.y;
+        m[2] += d.x * d.z;
+        m[3] += d.y * d.y;
+        m[4] += d.y * d.z;
+        m[5] += d.z * d.z;
+    }
+    let k = 1.0 / n as f64;
+    let cov = DMat3::from_cols(
+        DVec3::new(m[0], m[1], m[2]) * k,
+        DVec3::new(m[1], m[3], m[4]) * k,
+        DVec3::new(m[2], m[4], m[5]) * k,
+    );
+    Some((c, cov))
+}
+
+/// The principal axes of a cloud.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct PrincipalAxes {
+    /// Mean of the points.
+    pub centroid: DVec3,
+    /// `[e1, e2, e3]`, least variance first; right-handed (`e1 = e3 x e2`).
+    pub axes: [DVec3; 3],
+    /// Variances along `axes` (ascending).
+    pub variances: [f64; 3],
+}
+
+impl PrincipalAxes {
+    /// The rigid motion that maps the centroid to the origin, e3 to X, e2 to Y and e1 to Z.
+    pub fn placement(&self) -> DAffine3 {
+        let [e1, e2, e3] = self.axes;
+        // Rows of the rotation are the axes: R * e3 = X, R * e2 = Y, R * e1 = Z.
+        let r = DMat3::from_cols(e3, e2, e1).transpose();
+        DAffine3::from_mat3_translation(r, -(r * self.centroid))
+    }
+}
+
+/// Principal axes of a point set.
+///
+/// # Errors
+/// [`ReconError::TooFewPoints`] below 3 points; [`ReconError::Degenerate`] when the points
+/// are not finite or all coincide.
+pub fn principal_axes(points: &[DVec3]) -> Result<PrincipalAxes> {
+    if points.len() < 3 {
+        return Err(ReconError::TooFewPoints {
+            operation: "PCA",
+            needed: 3,
+            got: points.len(),
+        });
+    }
+    let (c, cov) = covariance(points.iter().copied()).ok_or(ReconError::EmptyCloud)?;
+    if !cov.is_finite() {
+        return Err(ReconError::Degenerate("PCA of non-finite points"));
+    }
+    let (vals, vecs) = symmetric_eigen(cov);
+    if vals[2] <= 0.0 {
+        return Err(ReconError::Degenerate("PCA of coincident points"));
+    }
+    let third = |v: DVec3| points.iter().map(|p| (*p - c).dot(v).powi(3)).sum::<f64>();
+    let orient = |v: DVec3| if third(v) < 0.0 { -v } else { v };
+    let e3 = orient(vecs[2]);
+    let e2 = orient(vecs[1]);
+    let e1 = e3.cross(e2).normalize();
+    Ok(PrincipalAxes {
+        centroid: c,
+        axes: [e1, e2, e3],
+        variances: vals,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::SplitMix64;
+
+    fn skewed_cloud(rng: &mut SplitMix64) -> Vec<DVec3> {
+        // Independent axes with standard deviations 1, 3, 9 and a positive skew on each.
+        (0..4000)
+            .map(|_| {
+                let s = |sd: f64, r: &mut SplitMix64| sd * (r.normal() + 0.5 * r.uniform().powi(4));
+                DVec3::new(s(9.0, rng), s(3.0, rng), s(1.0, rng))
+            })
+            .collect()
+    }
+
+    #[test]
+    fn axes_follow_a_known_rotation_and_placement_diagonalises() {
+        let mut rng = SplitMix64::new(3);
+        let base = skewed_cloud(&mut rng);
+        let rot = glam::DQuat::from_axis_angle(DVec3::new(1.0, 2.0, 0.5).normalize(), 0.9);
+        let moved: Vec<DVec3> = base
+            .iter()
+            .map(|p| rot * *p + DVec3::new(5.0, -2.0, 7.0))
+            .collect();
+        let a = principal_axes(&base).unwrap();
+        let b = principal_axes(&moved).unwrap();
+        for k in 0..3 {
+            assert!((rot * a.axes[k] - b.axes[k]).length() < 1e-9, "axis {k}");
+            assert!((a.variances[k] - b.variances[k]).abs() < 1e-9 * a.variances[2]);
+        }
+        // Standard deviations near 1, 3, 9 (sampling error a few percent).
+        assert!(
+            (a.variances[0].sqrt() - 1.0).abs() < 0.1 && (a.variances[2].sqrt() - 9.0).abs() < 0.6
+        );
+        // Placement: centroid at origin, covariance diagonal with X the largest variance.
+        let t = b.placement();
+        let placed: Vec<DVec3> = moved.iter().map(|p| t.transform_point3(*p)).collect();
+        let (c, cov) = covariance(placed.iter().copied()).unwrap();
+        assert!(c.length() < 1e-9);
+        let off = cov.col(0)[1].abs() + cov.col(0)[2].abs() + cov.col(1)[2].abs();
+        assert!(off < 1e-9 * cov.col(0)[0]);
+        assert!(cov.col(0)[0] > cov.col(1)[1] && cov.col(1)[1] > cov.col(2)[2]);
+        assert!((t.matrix3.determinant() - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn coincident_points_are_degenerate() {
+        assert!(matches!(
+            principal_axes(&[DVec3::ONE; 5]),
+            Err(ReconError::Degenerate(_))
+        ));
+        assert!(matches!(
+            principal_axes(&[DVec3::ONE; 2]),
+            Err(ReconError::TooFewPoints { .. })
+        ));
+    }
+}

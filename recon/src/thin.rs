@@ -1,0 +1,354 @@
+//! Thinning: homogeneous (voxel grid, or a voxel size found for a target count) and adaptive
+//! (keep points where the surface bends, thin flat regions) to a chordal-deviation tolerance.
+//!
+//! Adaptive thinning estimates the normal curvature `kappa` at each point by fitting
+//! `h = kappa d^2 / 2` to its neighbours (h: height over the tangent plane, d: distance in it).
+//! A chord of length `L` on a curve of curvature `kappa` deviates from it by `kappa L^2 / 8`,
+//! so points may be spaced `L = sqrt(8 tol / kappa)` apart without the polyline through them
+//! leaving the surface by more than `tol`. Points are visited from the most curved down and
+//! kept when no kept point lies within their allowed spacing (clamped to `[min, max]`).
+
+use crate::cloud::PointCloud;
+use crate::error::{ReconError, Result};
+use crate::knn::KnnGraph;
+use glam::DVec3;
+use rayon::prelude::*;
+use std::collections::HashMap;
+
+fn voxel_key(p: DVec3, inv: f64) -> [i64; 3] {
+    let k = (p * inv).floor();
+    [k.x as i64, k.y as i64, k.z as i64]
+}
+
+/// Voxel-grid downsampling: one point per occupied voxel of edge `size`, at the centroid of
+/// the voxel's points (normals averaged and renormalised, colours averaged, the label of the
+/// voxel's first point). Output is ordered by voxel key, so it is deterministic.
+///
+/// # Errors
+/// [`ReconError::InvalidParameter`] for a non-positive size; [`ReconError::EmptyCloud`].
+pub fn voxel(cloud: &PointCloud, size: f64) -> Result<PointCloud> {
+    if !(size.is_finite() && size > 0.0) {
+        return Err(ReconError::InvalidParameter {
+            name: "voxel size",
+            value: size,
+            reason: "must be positive",
+        });
+    }
+    cloud.require("voxel downsampling", 1)?;
+    let inv = 1.0 / size;
+    let mut keyed: Vec<([i64; 3], u32)> = cloud
+        .positions
+        .par_iter()
+        .enumerate()
+        .map(|(i, p)| (voxel_key(*p, inv), i as u32))
+        .collect();
+    keyed.par_sort_unstable();
+    let mut out = PointCloud {
+        positions: Vec::new(),
+        normals: cloud.normals.as_ref().map(|_| Vec::new()),
+        colors: cloud.colors.as_ref().map(|_| Vec::new()),
+        labels: cloud.labels.as_ref().map(|_| Vec::new()),
+    };
+    let mut s = 0;
+    while s < keyed.len() {
+        let mut e = s + 1;
+        while e < keyed.len() && keyed[e].0 == keyed[s].0 {
+            e += 1;
+        }
+        let members = &keyed[s..e];
+        let m = members.len() as f64;
+        out.positions.push(
+            members
+                .iter()
+                .map(|(_, i)| cloud.positions[*i as usize])
+                .sum::<DVec3>()
+                / m,
+        );
+        if let (Some(o), Some(n)) = (out.normals.as_mut(), cloud.normals.as_ref()) {
+            let first = n[members[0].1 as usize];
+            let sum: DVec3 = members
+                .iter()
+                .map(|(_, i)| {
+                    let v = n[*i as usize];
+                    if v.dot(first) < 0.0 {
+                        -v
+                    } else {
+                        v
+                    }
+                })
+                .sum();
+            o.push(sum.try_normalize().unwrap_or(first));
+        }
+        if let (Some(o), Some(c)) = (out.colors.as_mut(), cloud.colors.as_ref()) {
+            let mut acc = [0u64; 3];
+            for (_, i) in members {
+                for k in 0..3 {
+                    acc[k] += c[*i as usize][k] as u64;
+                }
+            }
+            o.push(acc.map(|a| ((a as f64) / m).round() as u8));
+        }
+        if let (Some(o), Some(l)) = (out.labels.as_mut(), cloud.labels.as_ref()) {
+            o.push(l[members.iter().map(|(_, i)| *i).min().unwrap_or(0) as usize]);
+        }
+        s = e;
+    }
+    Ok(out)
+}
+
+/// Number of occupied voxels of edge `size`.
+fn voxel_count(points: &[DVec3], size: f64) -> usize {
+    let inv = 1.0 / size;
+    let mut keys: Vec<[i64; 3]> = points.par_iter().map(|p| voxel_key(*p, inv)).collect();
+    keys.par_sort_unstable();
+    keys.dedup();
+    keys.len()
+}
+
+/// Voxel downsampling to about `target` points: the voxel size is found by bisection on a log
+/// scale (the count falls monotonically on average as the size grows). Returns the cloud and
+/// the size used.
+///
+/// # Errors
+/// [`ReconError::InvalidParameter`] for `target == 0`; errors of [`voxel`].
+pub fn to_count(cloud: &PointCloud, target: usize) -> Result<(PointCloud, f64)> {
+    cloud.require("thinning to a count", 1)?;
+    if target == 0 {
+        return Err(ReconError::InvalidParameter {
+            name: "target",
+            value: 0.0,
+            reason: "must be at least 1",
+        });
+    }
+    if target >= cloud.len() {
+        return Ok((cloud.clone(), 0.0));
+    }
+    let diag = cloud.diagonal().max(f64::MIN_POSITIVE);
+    let (mut lo, mut hi) = (diag * 1e-7, diag * 2.0);
+    let mut best = (usize::MAX, hi);
+    for _ in 0..40 {
+        let mid = (lo * hi).sqrt();
+        let c = voxel_count(&cloud.positions, mid);
+        let gap = c.abs_diff(target);
+        if gap < best.0 {
+            best = (gap, mid);
+        }
+        if c > target {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+        if gap == 0 || hi / lo < 1.0 + 1e-6 {
+            break;
+        }
+    }
+    Ok((voxel(cloud, best.1)?, best.1))
+}
+
+/// Adaptive thinning settings.
+#[derive(Clone, Copy, Debug, serde::Serialize)]
+pub struct AdaptiveOptions {
+    /// Allowed chordal deviation (file units).
+    pub tolerance: f64,
+    /// Smallest spacing between kept points (keeps noise from looking like curvature).
+    pub min_spacing: f64,
+    /// Largest spacing between kept points (on flat regions).
+    pub max_spacing: f64,
+}
+
+/// Normal curvature estimate at each point from its graph neighbours and a unit normal.
+pub fn curvature(points: &[DVec3], graph: &KnnGraph, normals: &[DVec3]) -> Vec<f64> {
+    (0..points.len())
+        .into_par_iter()
+        .map(|i| {
+            let n = normals[i];
+            let (mut num, mut den) = (0.0, 0.0);
+            for &j in graph.neighbors(i) {
+                let v = points[j as usize] - points[i];
+                let h = v.dot(n);
+                let d2 = (v.length_squared() - h * h).max(0.0);
+                num += h * d2;
+                den += d2 * d2;
+            }
+            if den > 0.0 {
+                (2.0 * num / den).abs()
+            } else {
+                0.0
+            }
+        })
+        .collect()
+}
+
+/// Indices (ascending) of the points kept by adaptive thinning.
+///
+/// # Errors
+/// [`ReconError::InvalidParameter`] for bad options; [`ReconError::AttributeLength`] when the
+/// normals or graph do not match the points.
+pub fn adaptive(
+    points: &[DVec3],
+    graph: &KnnGraph,
+    normals: &[DVec3],
+    opts: &AdaptiveOptions,
+) -> Result<Vec<usize>> {
+    if !(opts.tolerance > 0.0 && opts.tolerance.is_finite()) {
+        return Err(ReconError::InvalidParameter {
+            name: "tolerance",
+            value: opts.tolerance,
+            reason: "must be positive",
+        });
+    }
+    if !(opts.min_spacing >= 0.0
+        && opts.max_spacing > 0.0
+        && opts.min_spacing <= opts.max_spacing
+        && opts.max_spacing.is_finite())
+    {
+        return Err(ReconError::InvalidParameter {
+            name: "max_spacing",
+            value: opts.max_spacing,
+            reason: "need 0 <= min_spacing <= max_spacing",
+        });
+    }
+    if normals.len() != points.len() || graph.len() != points.len() {
+        return Err(ReconError::AttributeLength {
+            attribute: "normals",
+            expected: points.len(),
+            got: normals.len(),
+        });
+    }
+    let kappa = curvature(points, graph, normals);
+    let spacing: Vec<f64> = kappa
+        .iter()
+        .map(|k| {
+            if *k > 0.0 {
+                (8.0 * opts.tolerance / k).sqrt()
+            } else {
+                f64::INFINITY
+            }
+            .clamp(opts.min_spacing, opts.max_spacing)
+        })
+        .collect();
+    let mut order: Vec<u32> = (0..points.len() as u32).collect();
+    order.par_sort_unstable_by(|&a, &b| {
+        spacing[a as usize]
+            .total_cmp(&spacing[b as usize])
+            .then(a.cmp(&b))
+    });
+    let cell = opts.max_spacing;
+    let inv = 1.0 / cell;
+    let mut grid: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
+    let mut kept = Vec::new();
+    for &i in &order {
+        let p = points[i as usize];
+        let r = spacing[i as usize];
+        let k = voxel_key(p, inv);
+        let mut free = true;
+        'search: for dx in -1..=1 {
+            for dy in -1..=1 {
+                for dz in -1..=1 {
+                    if let Some(v) = grid.get(&[k[0] + dx, k[1] + dy, k[2] + dz]) {
+                        if v.iter()
+                            .any(|&j| points[j as usize].distance_squared(p) < r * r)
+                        {
+                            free = false;
+                            break 'search;
+                        }
+                    }
+                }
+            }
+        }
+        if free {
+            grid.entry(k).or_default().push(i);
+            kept.push(i as usize);
+        }
+    }
+    kept.sort_unstable();
+    Ok(kept)
+}
+
+/// Adaptive thinning to about `fraction` of the points: the tolerance is found by bisection
+/// (fewer points are kept as it grows). Returns the kept indices and the tolerance used.
+///
+/// # Errors
+/// As [`adaptive`]; [`ReconError::InvalidParameter`] for a fraction outside (0, 1].
+pub fn adaptive_to_fraction(
+    points: &[DVec3],
+    graph: &KnnGraph,
+    normals: &[DVec3],
+    fraction: f64,
+    min_spacing: f64,
+    max_spacing: f64,
+) -> Result<(Vec<usize>, f64)> {
+    if !(fraction > 0.0 && fraction <= 1.0) {
+        return Err(ReconError::InvalidParameter {
+            name: "fraction",
+            value: fraction,
+            reason: "must be in (0, 1]",
+        });
+    }
+    let target = (fraction * points.len() as f64).round() as usize;
+    let (mut lo, mut hi) = (max_spacing * 1e-8, max_spacing * 10.0);
+    let mut best: Option<(usize, Vec<usize>, f64)> = None;
+    for _ in 0..30 {
+        let tol = (lo * hi).sqrt();
+        let kept = adaptive(
+            points,
+            graph,
+            normals,
+            &AdaptiveOptions {
+                tolerance: tol,
+                min_spacing,
+                max_spacing,
+            },
+        )?;
+        let gap = kept.len().abs_diff(target);
+        let better = best.as_ref().is_none_or(|b| gap < b.0);
+        let n = kept.len();
+        if better {
+            best = Some((gap, kept, tol));
+        }
+        if n > target {
+            lo = tol;
+        } else {
+            hi = tol;
+        }
+        if gap * 200 < target || hi / lo < 1.0 + 1e-4 {
+            break;
+        }
+    }
+    let (_, kept, tol) =
+        best.ok_or_else(|| ReconError::Internal("adaptive bisection ran no step".into()))?;
+    Ok((kept, tol))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn voxel_of_a_grid_has_the_closed_form_count_and_centroids() {
+        // 10 x 10 x 1 grid at spacing 1 starting at 0.25: voxels of size 2 hold 2 x 2 points.
+        let pts: Vec<DVec3> = (0..10)
+            .flat_map(|i| (0..10).map(move |j| DVec3::new(i as f64 + 0.25, j as f64 + 0.25, 0.5)))
+            .collect();
+        let c = PointCloud {
+            labels: Some((0..100).collect()),
+            ..PointCloud::from_positions(pts)
+        };
+        let v = voxel(&c, 2.0).unwrap();
+        assert_eq!(v.len(), 25);
+        assert!((v.positions[0] - DVec3::new(0.75, 0.75, 0.5)).length() < 1e-12);
+        assert_eq!(v.labels.as_ref().unwrap()[0], 0);
+        assert!(voxel(&c, 0.0).is_err());
+    }
+
+    #[test]
+    fn to_count_lands_near_the_target() {
+        let mut rng = crate::rng::SplitMix64::new(4);
+        let pts: Vec<DVec3> = (0..20000)
+            .map(|_| DVec3::new(rng.uniform(), rng.uniform(), rng.uniform()) * 50.0)
+            .collect();
+        let (v, size) = to_count(&PointCloud::from_positions(pts), 2000).unwrap();
+        assert!(size > 0.0);
+        assert!((v.len() as f64 - 2000.0).abs() < 100.0, "{}", v.len());
+    }
+}
