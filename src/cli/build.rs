@@ -126,7 +126,7 @@ fn write_output(path: &Path, regen: &features::Regeneration, a: &BuildArgs) -> R
             for (_, body) in &regen.bodies {
                 meshes.push(kernel::tess::tessellate(body, &opts).map_err(|e| e.to_string())?);
             }
-            let mesh = kernel::tess::Mesh::concat(&meshes);
+            let mesh = concat(meshes);
             let so = export::stl::StlOptions { name: regen.name.clone(), ..Default::default() };
             export::stl::write_stl(&mesh, path, &so).map_err(|e| e.to_string())
         }
@@ -142,4 +142,21 @@ fn write_output(path: &Path, regen: &features::Regeneration, a: &BuildArgs) -> R
             export::write_by_extension(path, &parts, &opts).map_err(|e| e.to_string())
         }
     }
+}
+
+/// One mesh of several bodies' meshes (one STL per model holds every part).
+fn concat(mut meshes: Vec<kernel::tess::Mesh>) -> kernel::tess::Mesh {
+    let mut out = if meshes.is_empty() { return kernel::tess::Mesh::default() } else { meshes.remove(0) };
+    for m in meshes {
+        let off = out.positions.len() as u32;
+        let toff = out.triangles.len();
+        out.positions.extend(m.positions);
+        out.triangles.extend(m.triangles.into_iter().map(|t| t.map(|i| i + off)));
+        out.normals.extend(m.normals);
+        out.faces.extend(m.faces.into_iter().map(|mut f| {
+            f.triangles = f.triangles.start + toff..f.triangles.end + toff;
+            f
+        }));
+    }
+    out
 }

@@ -1,0 +1,255 @@
+//! `recad build` end to end: examples against closed forms, stable names, and bad input that
+//! must fail clearly (file, line, entity), with a non-zero exit code and no output file.
+
+mod common;
+
+use std::f64::consts::PI;
+
+use common::*;
+
+fn build(model: &str, extra: &[&str], dir: &std::path::Path) -> (std::process::Output, serde_json::Value) {
+    let report = dir.join("report.json");
+    let mut args = vec!["build", model, "--report", report.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    let out = recad(&args);
+    assert!(out.status.success(), "recad failed: {}", stderr(&out));
+    (out, read_json(&report))
+}
+
+fn part(report: &serde_json::Value) -> &serde_json::Value {
+    let parts = report["parts"].as_array().expect("parts");
+    assert_eq!(parts.len(), 1);
+    &parts[0]
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
+
+/// Pappus: volume and area of the flange from its half-section, written independently of the
+/// kernel (rectangles, the fillet's square minus a quarter disc, and the boundary curves).
+fn flange_closed_form(bore_r: f64, hub_r: f64, flange_r: f64, flange_t: f64, hub_h: f64, fr: f64) -> (f64, f64) {
+    let rect_moment = |a: f64, b: f64, c: f64, d: f64| (d - c) * (b * b - a * a) / 2.0;
+    let cx = hub_r + fr;
+    let quarter_area = PI * fr * fr / 4.0;
+    let moment = rect_moment(bore_r, flange_r, 0.0, flange_t)
+        + rect_moment(bore_r, hub_r, flange_t, hub_h)
+        + rect_moment(hub_r, hub_r + fr, flange_t, flange_t + fr)
+        - quarter_area * (cx - 4.0 * fr / (3.0 * PI));
+    let volume = 2.0 * PI * moment;
+    // Boundary curves: (length, centroid radius).
+    let lines = [
+        (flange_r - bore_r, 0.5 * (flange_r + bore_r)),   // bottom
+        (flange_t, flange_r),                             // rim
+        (flange_r - cx, 0.5 * (flange_r + cx)),           // flange face
+        (hub_h - flange_t - fr, hub_r),                   // hub side
+        (hub_r - bore_r, 0.5 * (hub_r + bore_r)),         // top
+        (hub_h, bore_r),                                  // bore
+        (PI * fr / 2.0, cx - 2.0 * fr / PI),              // fillet arc
+    ];
+    let area = 2.0 * PI * lines.iter().map(|(l, x)| l * x).sum::<f64>();
+    (volume, area)
+}
+
+#[test]
+fn flange_matches_pappus_and_is_valid() {
+    let dir = tempfile::tempdir().unwrap();
+    let (_, r) = build(&example("flange"), &[], dir.path());
+    assert_eq!(r["status"], "ok");
+    let p = part(&r);
+    assert_eq!(p["valid"], true);
+    let (v, a) = flange_closed_form(10.0, 20.0, 50.0, 10.0, 28.0, 4.0);
+    assert!(rel(p["volume"].as_f64().unwrap(), v) < 1e-9, "volume {} vs {v}", p["volume"]);
+    assert!(rel(p["area"].as_f64().unwrap(), a) < 1e-9, "area {} vs {a}", p["area"]);
+    let c = p["centroid"].as_array().unwrap();
+    assert!(c[0].as_f64().unwrap().abs() < 1e-9 && c[1].as_f64().unwrap().abs() < 1e-9);
+    // Bounding box: the flange's outer radius around the axis, the hub height along it.
+    let bb = &p["bbox"];
+    for k in 0..2 {
+        assert!((bb["min"][k].as_f64().unwrap() + 50.0).abs() < 1e-9);
+        assert!((bb["max"][k].as_f64().unwrap() - 50.0).abs() < 1e-9);
+    }
+    assert!((bb["min"][2].as_f64().unwrap()).abs() < 1e-9 && (bb["max"][2].as_f64().unwrap() - 28.0).abs() < 1e-9);
+    let st = &p["surface_types"];
+    assert_eq!(st["torus"], 1, "the fillet revolves into a torus: {st}");
+    assert_eq!(st["cylinder"], 3, "rim, hub and bore are cylinders: {st}");
+    assert_eq!(r["features"][0]["status"], "ok");
+}
+
+#[test]
+fn flange_parameters_from_the_command_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let (_, r) = build(&example("flange"), &["--set", "hub_h=40", "--set", "bore_r=hub_r / 2 - 2"], dir.path());
+    let (v, _) = flange_closed_form(8.0, 20.0, 50.0, 10.0, 40.0, 4.0);
+    assert!(rel(part(&r)["volume"].as_f64().unwrap(), v) < 1e-9);
+}
+
+#[test]
+fn block_matches_closed_form() {
+    let dir = tempfile::tempdir().unwrap();
+    let (_, r) = build(&example("block"), &[], dir.path());
+    let p = part(&r);
+    assert_eq!(p["valid"], true);
+    let (w, h, rc, t, hr, sl, sr) = (100.0, 60.0, 8.0, 12.0, 5.0, 30.0, 5.0);
+    let face = w * h - (4.0 - PI) * rc * rc - 2.0 * PI * hr * hr - (2.0 * sr * sl + PI * sr * sr);
+    let perimeter = 2.0 * (w - 2.0 * rc) + 2.0 * (h - 2.0 * rc) + 2.0 * PI * rc + 2.0 * 2.0 * PI * hr + 2.0 * sl + 2.0 * PI * sr;
+    assert!(rel(p["volume"].as_f64().unwrap(), face * t) < 1e-9, "volume {}", p["volume"]);
+    assert!(rel(p["area"].as_f64().unwrap(), 2.0 * face + perimeter * t) < 1e-9, "area {}", p["area"]);
+    // 8 outer sides + 2 holes + 4 slot sides + 2 caps.
+    assert_eq!(p["faces"], 16);
+}
+
+#[test]
+fn bspline_pad_scales_linearly_with_depth() {
+    let dir = tempfile::tempdir().unwrap();
+    let (_, r1) = build(&example("bspline_pad"), &[], dir.path());
+    let (_, r2) = build(&example("bspline_pad"), &["--set", "depth=30"], dir.path());
+    let (v1, v2) = (part(&r1)["volume"].as_f64().unwrap(), part(&r2)["volume"].as_f64().unwrap());
+    assert_eq!(part(&r1)["valid"], true);
+    assert!(rel(v2, 2.0 * v1) < 1e-9, "{v1} {v2}");
+    assert_eq!(part(&r1)["surface_types"]["extrusion"], 1);
+    // The crown lies between base_h and base_h + crest: the volume is bounded accordingly.
+    assert!(v1 > 60.0 * 20.0 * 15.0 && v1 < 60.0 * 29.0 * 15.0);
+}
+
+fn name_sets(r: &serde_json::Value) -> (Vec<String>, Vec<String>) {
+    let p = part(r);
+    let mut f: Vec<String> = p["face_names"].as_array().unwrap().iter().map(|s| s.as_str().unwrap().to_string()).collect();
+    let mut e: Vec<String> = p["edge_names"].as_array().unwrap().iter().map(|s| s.as_str().unwrap().to_string()).collect();
+    f.sort();
+    e.sort();
+    (f, e)
+}
+
+#[test]
+fn names_survive_a_dimension_change() {
+    for (ex, set) in [("flange", "hub_h=35"), ("flange", "fillet_r=6"), ("block", "slot_len=20"), ("bspline_pad", "crest=4")] {
+        let dir = tempfile::tempdir().unwrap();
+        let (_, a) = build(&example(ex), &[], dir.path());
+        let (_, b) = build(&example(ex), &["--set", set], dir.path());
+        assert_eq!(name_sets(&a), name_sets(&b), "{ex} with {set}");
+        let (faces, edges) = name_sets(&a);
+        let mut unique = faces.clone();
+        unique.dedup();
+        assert_eq!(unique.len(), faces.len(), "face names unique in {ex}");
+        assert!(!edges.is_empty());
+    }
+}
+
+#[test]
+fn stl_output_is_closed() {
+    let dir = tempfile::tempdir().unwrap();
+    let stl = dir.path().join("flange.stl");
+    build(&example("flange"), &["--out", stl.to_str().unwrap()], dir.path());
+    let bytes = std::fs::read(&stl).unwrap();
+    let n = u32::from_le_bytes(bytes[80..84].try_into().unwrap()) as usize;
+    assert_eq!(bytes.len(), 84 + 50 * n);
+    // Merge identical vertices and check every edge is used once in each direction.
+    let mut ids = std::collections::BTreeMap::new();
+    let mut edges = std::collections::BTreeMap::new();
+    for t in 0..n {
+        let base = 84 + 50 * t + 12;
+        let mut v = [0usize; 3];
+        for k in 0..3 {
+            let mut key = [0u32; 3];
+            for c in 0..3 {
+                let o = base + 12 * k + 4 * c;
+                key[c] = u32::from_le_bytes(bytes[o..o + 4].try_into().unwrap());
+            }
+            let next = ids.len();
+            v[k] = *ids.entry(key).or_insert(next);
+        }
+        for k in 0..3 {
+            *edges.entry((v[k], v[(k + 1) % 3])).or_insert(0) += 1;
+        }
+    }
+    for (&(a, b), &c) in &edges {
+        assert_eq!(c, 1, "directed edge used {c} times");
+        assert_eq!(edges.get(&(b, a)), Some(&1), "edge without its twin");
+    }
+}
+
+const GOOD_HEAD: &str = "schema = 1\nname = \"t\"\n[parameters]\nw = 10\n";
+
+fn failing(text: &str, expect: &[&str]) -> String {
+    let dir = tempfile::tempdir().unwrap();
+    let model = model_file(dir.path(), "bad.toml", text);
+    let out_stl = dir.path().join("out.stl");
+    // A previous good output must survive the failed run untouched.
+    std::fs::write(&out_stl, b"last good").unwrap();
+    let fresh = dir.path().join("fresh.step");
+    let o = recad(&["build", &model, "--out", out_stl.to_str().unwrap(), "--out", fresh.to_str().unwrap()]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "exit code for {expect:?}: {err}");
+    assert!(err.contains("bad.toml:"), "names the file: {err}");
+    for e in expect {
+        assert!(err.contains(e), "expected '{e}' in: {err}");
+    }
+    assert_eq!(std::fs::read(&out_stl).unwrap(), b"last good");
+    assert!(!fresh.exists());
+    let leftovers: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(leftovers.len(), 2, "no temporary files left: {leftovers:?}");
+    err
+}
+
+fn rect_sketch(entities: &str) -> String {
+    format!("{GOOD_HEAD}[[sketch]]\nid = \"s\"\nplane = \"XY\"\nentities = [\n{entities}]\n")
+}
+
+#[test]
+fn malformed_model_names_the_line() {
+    let err = failing(&format!("{GOOD_HEAD}[[feature]]\nid = \"p\"\ntype = \"extrude\"\nsketch = \"s\"\ndistance = = 3\n"), &[]);
+    assert!(err.contains("bad.toml:9:"), "{err}");
+}
+
+#[test]
+fn open_profile_names_the_entity() {
+    let text = rect_sketch(
+        "{ id = \"a\", type = \"line\", from = [0, 0], to = [10, 0] },\n{ id = \"b\", type = \"line\", from = [10, 0], to = [10, 5] },\n{ id = \"c\", type = \"line\", from = [10, 5], to = [0, 5] },\n",
+    ) + "[[feature]]\nid = \"pad\"\ntype = \"extrude\"\nsketch = \"s\"\ndistance = 2\n";
+    failing(&text, &["feature 'pad'", "open profile", "s.c"]);
+}
+
+#[test]
+fn self_intersecting_profile_names_the_entities() {
+    let text = rect_sketch(
+        "{ id = \"a\", type = \"line\", from = [0, 0], to = [10, 10] },\n{ id = \"b\", type = \"line\", from = [10, 10], to = [10, 0] },\n{ id = \"c\", type = \"line\", from = [10, 0], to = [0, 10] },\n{ id = \"d\", type = \"line\", from = [0, 10], to = [0, 0] },\n",
+    ) + "[[feature]]\nid = \"pad\"\ntype = \"extrude\"\nsketch = \"s\"\ndistance = 2\n";
+    failing(&text, &["feature 'pad'", "s.a", "s.c"]);
+}
+
+#[test]
+fn zero_length_extrude_is_refused() {
+    let text = rect_sketch("{ id = \"c\", type = \"circle\", center = [0, 0], radius = 3 },\n")
+        + "[[feature]]\nid = \"pad\"\ntype = \"extrude\"\nsketch = \"s\"\ndistance = \"w - 10\"\n";
+    let err = failing(&text, &["feature 'pad'"]);
+    assert!(err.contains("bad.toml:11:"), "the feature's line: {err}");
+}
+
+#[test]
+fn revolve_axis_crossing_the_profile_is_refused() {
+    let text = rect_sketch(
+        "{ id = \"a\", type = \"line\", from = [-5, 0], to = [5, 0] },\n{ id = \"b\", type = \"line\", from = [5, 0], to = [5, 5] },\n{ id = \"c\", type = \"line\", from = [5, 5], to = [-5, 5] },\n{ id = \"d\", type = \"line\", from = [-5, 5], to = [-5, 0] },\n",
+    ) + "[[feature]]\nid = \"rev\"\ntype = \"revolve\"\nsketch = \"s\"\naxis = { origin = [0, 0], dir = [0, 1] }\n";
+    failing(&text, &["feature 'rev'", "axis"]);
+}
+
+#[test]
+fn unknown_parameter_in_an_entity_names_the_entity_line() {
+    let text = rect_sketch("{ id = \"c\", type = \"circle\", center = [0, 0], radius = \"nope\" },\n")
+        + "[[feature]]\nid = \"pad\"\ntype = \"extrude\"\nsketch = \"s\"\ndistance = 3\n";
+    let err = failing(&text, &["unknown parameter 'nope'"]);
+    assert!(err.contains("bad.toml:9:"), "the entity's line: {err}");
+}
+
+#[test]
+fn usage_errors_exit_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = recad(&["build", &example("block"), "--set", "nosuch=3"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("nosuch"));
+    let o = recad(&["build", dir.path().join("missing.toml").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let o = recad(&["build", &example("block"), "--out", "/nonexistent-dir/x.stl"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+}
