@@ -406,3 +406,36 @@ fn box_with_spherical_void() {
     let ic = io - shift_term(g) * (v1 - v2);
     assert!(mat_close(&m.inertia_centroid, &ic, max_abs(&ic), REL));
 }
+
+#[test]
+fn refinement_reaches_the_target_from_a_coarse_rule() {
+    // A 3-point rule on pi/4 pieces is far from 1e-9 on a sphere; with a 2-point reference the
+    // estimate drives halvings until the target is met, and the error really shrinks.
+    let tol = Tolerance::default();
+    let r = 2.0;
+    let b = ops::make_sphere("s", Frame::WORLD, r, &tol).unwrap().0;
+    let exact = 4.0 / 3.0 * PI * r.powi(3);
+    let coarse = PropsOptions {
+        order: 3,
+        reference_order: None,
+        ..PropsOptions::default()
+    };
+    let e0 = rel(mass_properties(&b, &coarse).unwrap().volume, exact);
+    let adaptive = PropsOptions {
+        order: 3,
+        reference_order: Some(2),
+        rtol: 1e-9,
+        max_refinements: 8,
+    };
+    let m = mass_properties(&b, &adaptive).unwrap();
+    let e1 = rel(m.volume, exact);
+    println!(
+        "order 3: unrefined {e0:e}, {} refinements {e1:e}, estimate {:e}",
+        m.refinements,
+        m.rel_error_estimate.unwrap()
+    );
+    assert!(e0 > 1e-8, "the coarse rule should be visibly off: {e0:e}");
+    assert!(m.refinements >= 1);
+    assert!(m.rel_error_estimate.unwrap() <= 1e-9);
+    assert!(e1 <= 1e-9 && e1 < e0 / 100.0, "{e1:e} vs {e0:e}");
+}

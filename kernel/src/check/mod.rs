@@ -111,6 +111,19 @@ impl Report {
             .iter()
             .filter(|f| f.severity == Severity::Error)
     }
+
+    /// `Ok` when valid, else `KernelError::InvalidResult` listing every error (one a line),
+    /// for operations that check their result: `check(&body, tol).into_result()?`.
+    ///
+    /// # Errors
+    /// `InvalidResult` when there is at least one error finding.
+    pub fn into_result(self) -> crate::error::Result<()> {
+        if self.is_valid() {
+            return Ok(());
+        }
+        let text: Vec<String> = self.errors().map(|f| f.to_string()).collect();
+        Err(crate::KernelError::InvalidResult(text.join("\n")))
+    }
 }
 
 impl fmt::Display for Report {
@@ -289,5 +302,12 @@ mod tests {
         assert!(!r.is_valid());
         let f = r.errors().next().unwrap();
         assert!(f.name.contains("b.xmin"), "{f}");
+        let Err(crate::KernelError::InvalidResult(text)) = r.clone().into_result() else {
+            panic!()
+        };
+        assert!(text.contains("loop 0 of b.xmin"), "{text}");
+        assert!(check(&test_bodies::cube(), &Tolerance::default())
+            .into_result()
+            .is_ok());
     }
 }
