@@ -232,6 +232,20 @@ impl Ctx<'_> {
 
 /// Runs every rule on `body`. When the structure rule finds dangling ids or mismatched vector
 /// lengths, only its findings are returned (the other rules would index out of range).
+///
+/// # Examples
+/// ```
+/// use kernel::check::{check, Entity, FindingKind};
+/// use kernel::math::DVec3;
+/// let tol = kernel::Tolerance::default();
+/// let (mut b, _) = kernel::ops::make_box("box1", DVec3::ZERO, DVec3::ONE, &tol)?;
+/// assert!(check(&b, &tol).is_valid());
+/// b.names.faces[1] = b.names.faces[0].clone();
+/// let r = check(&b, &tol);
+/// assert!(!r.is_valid());
+/// assert!(r.findings.iter().any(|f| matches!(f.kind, FindingKind::Name(_)) && f.name == "box1.xmin"));
+/// # Ok::<(), kernel::KernelError>(())
+/// ```
 pub fn check(body: &Body, tol: &Tolerance) -> Report {
     let ctx = Ctx { body, tol };
     let mut out = Vec::new();

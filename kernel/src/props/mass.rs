@@ -205,6 +205,19 @@ fn outer(a: DVec3, b: DVec3) -> DMat3 {
 /// # Errors
 /// `InvalidParameter` for bad options, a body without faces or a face without loops;
 /// `Degenerate` when the volume is zero or not finite (no centroid).
+///
+/// # Examples
+/// ```
+/// use kernel::math::DVec3;
+/// use kernel::props::{mass_properties, PropsOptions};
+/// let size = DVec3::new(1.0, 2.0, 3.0);
+/// let (b, _) = kernel::ops::make_box("b", DVec3::ZERO, size, &kernel::Tolerance::default())?;
+/// let m = mass_properties(&b, &PropsOptions::default())?;
+/// assert!((m.volume - 6.0).abs() < 1e-12 && (m.area - 22.0).abs() < 1e-12);
+/// assert!((m.centroid - 0.5 * size).length() < 1e-12);
+/// assert!(m.rel_error_estimate.unwrap() < 1e-10);
+/// # Ok::<(), kernel::KernelError>(())
+/// ```
 pub fn mass_properties(body: &Body, opts: &PropsOptions) -> Result<MassProps> {
     opts.validate()?;
     let faces: Vec<FaceId> = body.topo.face_ids().collect();
