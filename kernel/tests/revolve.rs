@@ -571,7 +571,8 @@ fn axis_crossing_the_profile_is_an_error_naming_the_segment() {
             Err(KernelError::BadProfile { profile, reason }) => {
                 assert_eq!(profile, "sk1");
                 assert!(
-                    (reason.contains("sk1.l1") || reason.contains("sk1.l3")) && reason.contains("crosses the revolve axis"),
+                    (reason.contains("sk1.l1") || reason.contains("sk1.l3"))
+                        && reason.contains("crosses the revolve axis"),
                     "{reason}"
                 );
             }
@@ -703,13 +704,21 @@ fn seam_lies_in_the_profile_plane() {
 
 #[test]
 fn segments_sharing_a_source_get_ordinals() {
-    // A bottom line split in two pieces that both come from sketch entity sk1.l1.
-    let m = Meridian::tilted();
-    let mut lp = m.polygon("sk1.l", &[(2.0, 0.0), (3.5, 0.0), (5.0, 0.0), (5.0, 3.0), (2.0, 3.0)]);
-    lp.segments[1].source = "sk1.l1".into();
-    let b = rev(&m, lp, vec![], Angle::Full);
-    let names = face_names(&b);
-    assert!(names.contains("rev1.side(sk1.l1)#1") && names.contains("rev1.side(sk1.l1)#2"), "{names:?}");
-    assert!(names.contains("rev1.side(sk1.l3)"));
-    assert_eq!(names.len(), 5);
+    // A bottom line split in two pieces that both come from sketch entity sk1.l1 (on both
+    // profile-plane orientations: validation reverses one of them).
+    for m in [Meridian::tilted(), Meridian::tilted().flipped()] {
+        let mut lp = m.polygon(
+            "sk1.l",
+            &[(2.0, 0.0), (3.5, 0.0), (5.0, 0.0), (5.0, 3.0), (2.0, 3.0)],
+        );
+        lp.segments[1].source = "sk1.l1".into();
+        let b = rev(&m, lp, vec![], Angle::Full);
+        let names = face_names(&b);
+        assert!(
+            names.contains("rev1.side(sk1.l1)#1") && names.contains("rev1.side(sk1.l1)#2"),
+            "{names:?}"
+        );
+        assert!(names.contains("rev1.side(sk1.l3)"));
+        assert_eq!(names.len(), 5);
+    }
 }

@@ -92,24 +92,19 @@ pub fn revolve(
     tol: &Tolerance,
 ) -> Result<(Body, History)> {
     let sources = count_sources(profile);
-    let mut seen = std::collections::BTreeMap::<&str, u32>::new();
-    // Ordinals for repeated sources follow profile order (outer loop first), which is stable
-    // when only dimensions change.
-    let mut ordinals = Vec::new();
-    for seg in all_segments(profile) {
-        let n = seen.entry(seg.source.as_str()).or_insert(0);
+    let mut seen = std::collections::BTreeMap::<String, u32>::new();
+    // Ordinals for repeated sources follow the order in which the builder visits segments (the
+    // validated profile's order, outer loop first), which is stable when only dimensions
+    // change.
+    let mut namer = |seg: &ProfileSegment| {
+        let n = seen.entry(seg.source.clone()).or_insert(0);
         *n += 1;
-        ordinals.push(if sources[seg.source.as_str()] > 1 {
+        let repeated = sources.get(seg.source.as_str()).is_some_and(|&c| c > 1);
+        FaceName::with_source(feature, "side", &seg.source).with_ordinal(if repeated {
             *n
         } else {
             0
-        });
-    }
-    let mut k = 0usize;
-    let mut namer = |seg: &ProfileSegment| {
-        let name = FaceName::with_source(feature, "side", &seg.source).with_ordinal(ordinals[k]);
-        k += 1;
-        name
+        })
     };
     let caps = [
         FaceName::new(feature, "cap_start"),
