@@ -110,7 +110,7 @@ pub(super) fn classify(m: &Meridian, frame: &Frame, tol: &Tolerance) -> Kind {
                 (l.x, l.z)
             };
             let r = c.radius;
-            let lat = latitude_map(m, c, frame);
+            let lat = latitude_map(c, frame);
             if rc.abs() <= tol.linear {
                 // v = latitude, within [-pi/2, pi/2] since the arc stays on the material side.
                 let (a0, eps) = lat;
@@ -171,7 +171,7 @@ fn revolution(m: &Meridian, frame: &Frame) -> Swept {
 
 /// A circle's point direction `cos t X + sin t Y` seen in the meridian `(rho, h)` plane has
 /// angle `a0 + eps t`: returns `(a0, eps)`.
-fn latitude_map(_m: &Meridian, c: &crate::geom::Circle, frame: &Frame) -> (f64, f64) {
+fn latitude_map(c: &crate::geom::Circle, frame: &Frame) -> (f64, f64) {
     let (xr, xh) = (c.frame.x.dot(frame.x), c.frame.x.dot(frame.z));
     let (yr, yh) = (c.frame.y.dot(frame.x), c.frame.y.dot(frame.z));
     let eps = if xr * yh - xh * yr >= 0.0 { 1.0 } else { -1.0 };
