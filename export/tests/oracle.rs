@@ -86,3 +86,76 @@ fn catalogue_round_trips_through_opencascade() {
         }
     }
 }
+
+/// Runs tests/oracle/occ_writers.py with `req`; one JSON per item.
+fn occ_writers(req: &serde_json::Value) -> Vec<serde_json::Value> {
+    use std::io::Write;
+    let mut child = std::process::Command::new(oracle_python())
+        .arg(repo_root().join("tests/oracle/occ_writers.py"))
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("start occ_writers.py");
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(req.to_string().as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.lines().any(|l| l == "DONE"),
+        "occ_writers.py failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    text.lines()
+        .filter_map(|l| l.strip_prefix("RESULT "))
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect()
+}
+
+/// Our files against OpenCascade's own writers on the same parts built by build123d (the
+/// catalogue's box and tilted cylinder): ours must be no larger than 1.5 times theirs.
+#[test]
+fn file_sizes_within_one_and_a_half_times_opencascade() {
+    let cat = kernel::fixtures::catalogue().unwrap();
+    let bx = cat.iter().find(|f| f.name == "box").unwrap();
+    let cyl = cat.iter().find(|f| f.name == "cylinder_tilted").unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let d = |s: &str| dir.path().join(s).to_string_lossy().into_owned();
+    // The cylinder's frame from its side face.
+    let kernel::geom::Surface::Cylinder(c) = cyl.body.surfaces[0] else {
+        panic!("cylinder side first")
+    };
+    let req = serde_json::json!({"build": [
+        {"kind": "box", "corner": [-1.0, 2.0, 3.0], "size": [10.0, 20.0, 30.0], "out": d("occ_box")},
+        {"kind": "cylinder", "origin": c.frame.origin.to_array(), "x": c.frame.x.to_array(), "z": c.frame.z.to_array(),
+         "radius": c.radius, "height": 12.0, "out": d("occ_cyl")},
+    ]});
+    let theirs = occ_writers(&req);
+    for (fx, occ) in [(bx, &theirs[0]), (cyl, &theirs[1])] {
+        assert_eq!(
+            occ["faces"].as_u64(),
+            Some(fx.body.face_count() as u64),
+            "{}: same part",
+            fx.name
+        );
+        let part = [Part::new(fx.name, &fx.body)];
+        let opts = ExportOptions::default();
+        let step = export::step::to_string(&part, "p.step", &opts)
+            .unwrap()
+            .len() as f64;
+        let iges = export::iges::to_string(&part, "p.igs", &opts)
+            .unwrap()
+            .len() as f64;
+        let (os, oi) = (
+            occ["step_bytes"].as_f64().unwrap(),
+            occ["iges_bytes"].as_f64().unwrap(),
+        );
+        println!("{}: STEP ours {step} B, OpenCascade {os} B (ratio {:.3}); IGES 186 ours {iges} B, OpenCascade {oi} B (ratio {:.3})", fx.name, step / os, iges / oi);
+        assert!(step <= 1.5 * os, "{}: STEP {step} > 1.5 x {os}", fx.name);
+        assert!(iges <= 1.5 * oi, "{}: IGES {iges} > 1.5 x {oi}", fx.name);
+    }
+}
