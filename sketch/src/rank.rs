@@ -2,22 +2,28 @@
 //! with the constraints they depend on, and the directions in which each entity can still
 //! move.
 //!
-//! Rows (one per equation, normalised to unit length so the test is scale-free) are
-//! orthogonalised in declaration order by modified Gram-Schmidt with re-orthogonalisation
-//! (numerically a QR factorisation of `J^T` without pivoting). A row whose remainder is below
-//! [`RANK_TOL`] lies in the span of earlier rows: it is redundant, and back-substitution
-//! through the triangular factor gives the combination of earlier rows it equals, i.e. the
-//! exact set of constraints it is redundant with. Declaration order makes the later
-//! constraint of a dependent set the one reported, deterministically.
+//! Rows (one per equation, normalised to unit length so the test is scale-free) are taken in
+//! declaration order. The Gram matrix `G = U U^T` of the normalised rows is factored as
+//! `G = L L^T` row by row (an up-looking Cholesky in skyline storage: row `j` of `L` lives
+//! between the first earlier row sharing a parameter with it and the diagonal, and fill stays
+//! inside that envelope, so a chain of constraints declared in order costs O(m b^2) for
+//! bandwidth b). `L_jj` is exactly the length of row `j` orthogonalised against the earlier
+//! rows (this is the `R^T` of a QR factorisation of `J^T`): below [`RANK_TOL`] the row is in
+//! the span of earlier rows, i.e. redundant, and back-substitution through `L^T` gives the
+//! combination of earlier rows it equals, i.e. the exact set of constraints it is redundant
+//! with. Declaration order makes the later constraint of a dependent set the one reported,
+//! deterministically.
 //!
-//! The row space `Q` also gives the free motions: the unknowns of an entity can move along
-//! the range of `I - Q_e^T Q_e` (the projection of the null space onto its parameters).
+//! The free motions of an entity with unknown columns `C` are the range of
+//! `I - U_C^T G^{-1} U_C` (the null space of `J` projected onto its parameters), computed with
+//! two triangular solves per column.
 
 use nalgebra::{DMatrix, SymmetricEigen};
 use nalgebra_sparse::CsrMatrix;
 
-/// Relative size below which an orthogonalised row counts as dependent.
-pub const RANK_TOL: f64 = 1e-9;
+/// Length below which an orthogonalised unit row counts as dependent. The Cholesky form
+/// squares it, so it cannot usefully be smaller than about the square root of round-off.
+pub const RANK_TOL: f64 = 1e-6;
 /// Eigenvalue of the projected null space above which an entity direction counts as free.
 const FREE_TOL: f64 = 1e-9;
 /// Relative coefficient above which an earlier row belongs to a dependency.
@@ -34,73 +40,122 @@ pub(crate) struct Dependency {
 pub(crate) struct Rank {
     pub rank: usize,
     pub redundant: Vec<Dependency>,
-    /// Orthonormal basis of the row space (`rank` rows of length `n`).
-    pub basis: Vec<Vec<f64>>,
+    /// Normalised rows (sparse: columns and values).
+    rows: Vec<(Vec<usize>, Vec<f64>)>,
+    /// Skyline rows of `L`: `first[j]` and the values for columns `first[j]..=j`.
+    first: Vec<usize>,
+    l: Vec<Vec<f64>>,
+    independent: Vec<bool>,
+}
+
+impl Rank {
+    fn lij(&self, j: usize, i: usize) -> f64 {
+        if i < self.first[j] {
+            0.0
+        } else {
+            self.l[j][i - self.first[j]]
+        }
+    }
 }
 
 /// Analyses the Jacobian `jac` (rows = equations in declaration order).
 pub(crate) fn analyse(jac: &CsrMatrix<f64>) -> Rank {
-    let n = jac.ncols();
-    let mut basis: Vec<Vec<f64>> = Vec::new();
-    // r_cols[k]: coefficients of independent row k on q_0..q_k (upper-triangular R by columns).
-    let mut r_cols: Vec<Vec<f64>> = Vec::new();
-    let mut independent: Vec<usize> = Vec::new();
-    let mut redundant = Vec::new();
-    for row in 0..jac.nrows() {
-        let r = jac.row(row);
+    let m = jac.nrows();
+    let mut rows = Vec::with_capacity(m);
+    for j in 0..m {
+        let r = jac.row(j);
         let norm = r.values().iter().map(|v| v * v).sum::<f64>().sqrt();
-        if norm == 0.0 {
-            redundant.push(Dependency {
-                row,
-                depends_on: Vec::new(),
-            });
-            continue;
+        let vals = if norm > 0.0 {
+            r.values().iter().map(|v| v / norm).collect()
+        } else {
+            vec![0.0; r.values().len()]
+        };
+        rows.push((r.col_indices().to_vec(), vals));
+    }
+    // Rows touching each column, to find the earlier rows sharing a parameter.
+    let mut by_col: Vec<Vec<usize>> = vec![Vec::new(); jac.ncols()];
+    for (j, (cols, _)) in rows.iter().enumerate() {
+        for &c in cols {
+            by_col[c].push(j);
         }
-        let mut w = vec![0.0; n];
-        for (c, v) in r.col_indices().iter().zip(r.values()) {
-            w[*c] = v / norm;
-        }
-        let mut coef = vec![0.0; basis.len()];
-        for _pass in 0..2 {
-            for (k, q) in basis.iter().enumerate() {
-                let d: f64 = q.iter().zip(&w).map(|(a, b)| a * b).sum();
-                if d != 0.0 {
-                    coef[k] += d;
-                    w.iter_mut().zip(q).for_each(|(x, y)| *x -= d * y);
+    }
+    let mut rk = Rank {
+        rank: 0,
+        redundant: Vec::new(),
+        rows,
+        first: vec![0; m],
+        l: Vec::with_capacity(m),
+        independent: vec![false; m],
+    };
+    let mut g = vec![0.0; m];
+    for j in 0..m {
+        let (cols, vals) = &rk.rows[j];
+        let mut f = j;
+        let mut touched = Vec::new();
+        for (c, v) in cols.iter().zip(vals) {
+            for &i in &by_col[*c] {
+                if i >= j {
+                    break;
                 }
+                if g[i] == 0.0 {
+                    touched.push(i);
+                }
+                // G_ij = u_i . u_j, accumulated column by column.
+                let (ci, vi) = &rk.rows[i];
+                if let Ok(p) = ci.binary_search(c) {
+                    g[i] += vi[p] * v;
+                }
+                f = f.min(i);
             }
         }
-        let rest = w.iter().map(|v| v * v).sum::<f64>().sqrt();
-        if rest < RANK_TOL {
-            // u = Q c = U R^{-1} c: back-substitute for the coefficients on earlier rows.
-            let k = basis.len();
-            let mut a = coef.clone();
-            for i in (0..k).rev() {
-                a[i] /= r_cols[i][i];
+        let gjj: f64 = vals.iter().map(|v| v * v).sum();
+        let mut row = vec![0.0; j - f + 1];
+        for i in f..j {
+            if !rk.independent[i] {
+                continue;
+            }
+            let lo = rk.first[i].max(f);
+            let mut acc = g[i];
+            for k in lo..i {
+                acc -= row[k - f] * rk.l[i][k - rk.first[i]];
+            }
+            row[i - f] = acc / rk.l[i][i - rk.first[i]];
+        }
+        for i in touched {
+            g[i] = 0.0;
+        }
+        let rest2 = gjj - row[..j - f].iter().map(|x| x * x).sum::<f64>();
+        rk.first[j] = f;
+        if rest2 > RANK_TOL * RANK_TOL {
+            row[j - f] = rest2.sqrt();
+            rk.independent[j] = true;
+            rk.rank += 1;
+            rk.l.push(row);
+        } else {
+            // u_j = sum_k row_k q_k = sum_i a_i u_i with L^T a = row (independent rows only).
+            let mut a = vec![0.0; j];
+            for (k, x) in row[..j - f].iter().enumerate() {
+                a[f + k] = *x;
+            }
+            for i in (0..j).rev() {
+                if !rk.independent[i] || a[i] == 0.0 {
+                    a[i] = 0.0;
+                    continue;
+                }
+                a[i] /= rk.l[i][i - rk.first[i]];
                 let ai = a[i];
-                for j in 0..i {
-                    a[j] -= r_cols[i][j] * ai;
+                for k in rk.first[i]..i {
+                    a[k] -= rk.l[i][k - rk.first[i]] * ai;
                 }
             }
             let amax = a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            let depends_on = (0..k)
-                .filter(|&i| a[i].abs() > COEF_TOL * amax.max(1e-300))
-                .map(|i| independent[i])
-                .collect();
-            redundant.push(Dependency { row, depends_on });
-        } else {
-            w.iter_mut().for_each(|x| *x /= rest);
-            coef.push(rest);
-            r_cols.push(coef);
-            basis.push(w);
-            independent.push(row);
+            let depends_on = (0..j).filter(|&i| amax > 0.0 && a[i].abs() > COEF_TOL * amax).collect();
+            rk.redundant.push(Dependency { row: j, depends_on });
+            row[j - f] = 0.0;
+            rk.l.push(row);
         }
     }
-    Rank {
-        rank: basis.len(),
-        redundant,
-        basis,
-    }
+    rk
 }
 
 /// The free motions of a set of unknown columns: the orthonormal directions (over those
@@ -110,15 +165,34 @@ pub(crate) fn free_directions(rank: &Rank, cols: &[usize]) -> Vec<Vec<f64>> {
     if k == 0 {
         return Vec::new();
     }
-    let mut m = DMatrix::<f64>::identity(k, k);
-    for q in &rank.basis {
-        for i in 0..k {
-            for j in 0..k {
-                m[(i, j)] -= q[cols[i]] * q[cols[j]];
+    let m = rank.rows.len();
+    let mut m_proj = DMatrix::<f64>::identity(k, k);
+    // Y = L^{-1} U_C, one column of Y per entity column; M = I - Y^T Y.
+    let mut ys: Vec<Vec<f64>> = Vec::with_capacity(k);
+    for &c in cols {
+        let mut y = vec![0.0; m];
+        let start = (0..m).find(|&j| rank.rows[j].0.contains(&c));
+        if let Some(start) = start {
+            for j in start..m {
+                if !rank.independent[j] {
+                    continue;
+                }
+                let (cj, vj) = &rank.rows[j];
+                let mut acc = cj.binary_search(&c).map(|p| vj[p]).unwrap_or(0.0);
+                for i in rank.first[j].max(start)..j {
+                    acc -= rank.lij(j, i) * y[i];
+                }
+                y[j] = acc / rank.lij(j, j);
             }
         }
+        ys.push(y);
     }
-    let eig = SymmetricEigen::new(m);
+    for a in 0..k {
+        for b in 0..k {
+            m_proj[(a, b)] -= ys[a].iter().zip(&ys[b]).map(|(x, y)| x * y).sum::<f64>();
+        }
+    }
+    let eig = SymmetricEigen::new(m_proj);
     let mut out: Vec<(f64, Vec<f64>)> = (0..k)
         .filter(|&i| eig.eigenvalues[i] > FREE_TOL)
         .map(|i| {
@@ -174,5 +248,11 @@ mod tests {
             let d: f64 = r.iter().zip(&dirs[0]).map(|(a, b)| a * b).sum();
             assert!(d.abs() < 1e-12);
         }
+        // Columns 0 and 1 only: the null vector restricted there is one direction.
+        assert_eq!(free_directions(&rk, &[0, 1]).len(), 1);
+        // A fully determined column set has no free direction: rows r0..r2 plus e_3.
+        let rk2 = analyse(&csr(&[&r0, &r1, &r2, &[0.0, 0.0, 0.0, 1.0]]));
+        assert_eq!(rk2.rank, 4);
+        assert!(free_directions(&rk2, &[0, 1, 2, 3]).is_empty());
     }
 }

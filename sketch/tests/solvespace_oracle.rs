@@ -28,7 +28,11 @@ fn script() -> std::path::PathBuf {
 /// Runs the oracle on `cases` and returns its JSON answer.
 fn run_oracle(cases: &[(&str, &Sketch)]) -> serde_json::Value {
     let py = oracle_python();
-    assert!(py.exists(), "oracle python {} missing: run scripts/setup-oracle.sh (or set RECAD_ORACLE_PYTHON)", py.display());
+    assert!(
+        py.exists(),
+        "oracle python {} missing: run scripts/setup-oracle.sh (or set RECAD_ORACLE_PYTHON)",
+        py.display()
+    );
     let input: Vec<serde_json::Value> = cases
         .iter()
         .map(|(n, s)| {
@@ -44,9 +48,18 @@ fn run_oracle(cases: &[(&str, &Sketch)]) -> serde_json::Value {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap_or_else(|e| panic!("cannot start {}: {e}", py.display()));
-    child.stdin.take().unwrap().write_all(serde_json::to_string(&input).unwrap().as_bytes()).unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(serde_json::to_string(&input).unwrap().as_bytes())
+        .unwrap();
     let out = child.wait_with_output().unwrap();
-    assert!(out.status.success(), "oracle failed: {}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "oracle failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     serde_json::from_slice(&out.stdout).unwrap()
 }
 
@@ -57,7 +70,11 @@ fn values(sol: &Solution, id: &str) -> Vec<f64> {
         Geometry::Line { start, end } => vec![start[0], start[1], end[0], end[1]],
         Geometry::Circle { center, radius } => vec![center[0], center[1], *radius],
         Geometry::Arc { .. } => {
-            let (c, a, b) = (pt(sol, &format!("{id}.center")), pt(sol, &format!("{id}.start")), pt(sol, &format!("{id}.end")));
+            let (c, a, b) = (
+                pt(sol, &format!("{id}.center")),
+                pt(sol, &format!("{id}.start")),
+                pt(sol, &format!("{id}.end")),
+            );
             vec![c[0], c[1], a[0], a[1], b[0], b[1]]
         }
         g => panic!("not comparable: {g:?}"),
@@ -79,7 +96,10 @@ fn rounded_rect_lengths(w: f64, h: f64, r: f64, with_size: bool) -> Sketch {
 /// A right trapezoid with a midpoint and a point symmetric to it about a side.
 fn trapezoid() -> Sketch {
     let mut b = B::new();
-    b.line("l1", [0.0, 0.0], [9.5, 0.3]).line("l2", [10.0, 0.2], [10.3, 4.2]).line("l3", [10.2, 4.0], [4.3, 3.8]).line("l4", [4.0, 4.1], [0.2, 0.1]);
+    b.line("l1", [0.0, 0.0], [9.5, 0.3])
+        .line("l2", [10.0, 0.2], [10.3, 4.2])
+        .line("l3", [10.2, 4.0], [4.3, 3.8])
+        .line("l4", [4.0, 4.1], [0.2, 0.1]);
     b.point("m", 2.5, 1.7).point("q", 16.0, 2.5);
     b.coincident("k1", "l1.end", "l2.start")
         .coincident("k2", "l2.end", "l3.start")
@@ -92,8 +112,21 @@ fn trapezoid() -> Sketch {
         .length("c", "l3", 6.0)
         .c("perp", K::Perpendicular { a: s("l1"), b: s("l2") })
         .c("par", K::Parallel { a: s("l1"), b: s("l3") })
-        .c("mid", K::Midpoint { point: s("m"), line: s("l4") })
-        .c("sym", K::Symmetric { a: s("m"), b: s("q"), axis: s("l2") });
+        .c(
+            "mid",
+            K::Midpoint {
+                point: s("m"),
+                line: s("l4"),
+            },
+        )
+        .c(
+            "sym",
+            K::Symmetric {
+                a: s("m"),
+                b: s("q"),
+                axis: s("l2"),
+            },
+        );
     b.build()
 }
 
@@ -119,7 +152,9 @@ fn solvespace_agrees_on_dof_and_coordinates() {
     let mut tri_free = tri.clone();
     tri_free.constraints.retain(|c| c.id != "a");
     let mut arc_free = B::new();
-    arc_free.arc("a", [0.0, 0.0], 5.0, 0.2, 1.9).fix("o", "a.center", 0.0, 0.0);
+    arc_free
+        .arc("a", [0.0, 0.0], 5.0, 0.2, 1.9)
+        .fix("o", "a.center", 0.0, 0.0);
     let arc_free = arc_free.build();
     let cases: Vec<(&str, &Sketch, bool)> = vec![
         ("triangle_sss", &tri, true),
@@ -146,11 +181,20 @@ fn solvespace_agrees_on_dof_and_coordinates() {
         }
         for e in &sk.entities {
             let a = values(&ours, &e.id);
-            let b: Vec<f64> = theirs["entities"][&e.id].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+            let b: Vec<f64> = theirs["entities"][&e.id]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|v| v.as_f64().unwrap())
+                .collect();
             assert_eq!(a.len(), b.len(), "{name}.{}", e.id);
             for (x, y) in a.iter().zip(&b) {
                 worst = worst.max((x - y).abs());
-                assert!((x - y).abs() <= ORACLE_TOL, "{name}.{}: ours {a:?} vs SolveSpace {b:?}", e.id);
+                assert!(
+                    (x - y).abs() <= ORACLE_TOL,
+                    "{name}.{}: ours {a:?} vs SolveSpace {b:?}",
+                    e.id
+                );
             }
         }
     }
