@@ -92,6 +92,50 @@ impl Breaks {
     }
 }
 
+/// Calls `f(p, q)` for every piece of [`pieces`]`(breaks, a, b, refine)` (in some order, each
+/// oriented from `a` towards `b`), without allocating
+/// in the common cases (no breaks, or uniform breaks without refinement): the inner integrals
+/// run this once per boundary node.
+pub fn for_each_piece(breaks: &Breaks, a: f64, b: f64, refine: usize, mut f: impl FnMut(f64, f64)) {
+    if a == b {
+        return;
+    }
+    let (lo, hi) = if a < b { (a, b) } else { (b, a) };
+    let mut emit = |p: f64, q: f64| if a < b { f(p, q) } else { f(q, p) };
+    match breaks {
+        Breaks::None if refine <= 1 => emit(lo, hi),
+        Breaks::Uniform(step)
+            if refine <= 1
+                && lo.is_finite()
+                && hi.is_finite()
+                && *step > 0.0
+                && (hi - lo) / step <= MAX_CUTS as f64 =>
+        {
+            // The same cut points as `Breaks::cuts`.
+            let eps = 1e-13 * (hi - lo).max(lo.abs()).max(hi.abs()).max(1.0);
+            let mut prev = lo;
+            let mut k = (lo / step).floor() as i64 + 1;
+            loop {
+                let x = k as f64 * step;
+                if x >= hi - eps {
+                    break;
+                }
+                if x > lo + eps {
+                    emit(prev, x);
+                    prev = x;
+                }
+                k += 1;
+            }
+            emit(prev, hi);
+        }
+        _ => {
+            for (p, q) in pieces(breaks, a, b, refine) {
+                f(p, q);
+            }
+        }
+    }
+}
+
 /// The pieces `[a = x0, x1, ..., xk = b]` of `[a, b]` (any order of `a`, `b`) cut by `breaks`.
 pub fn pieces(breaks: &Breaks, a: f64, b: f64, refine: usize) -> Vec<(f64, f64)> {
     if a == b {
@@ -258,6 +302,27 @@ mod tests {
         assert!(Breaks::Uniform(FRAC_PI_4)
             .cuts(0.0, f64::INFINITY, 1)
             .is_empty());
+    }
+
+    #[test]
+    fn for_each_piece_agrees_with_pieces() {
+        let cases = [
+            (Breaks::None, 0.3, -2.0, 1),
+            (Breaks::Uniform(FRAC_PI_4), 0.0, 2.0 * PI, 1),
+            (Breaks::Uniform(FRAC_PI_4), 5.0, -1.0, 1),
+            (Breaks::Uniform(FRAC_PI_4), 0.1, 3.0, 2),
+            (Breaks::Knots(vec![0.0, 0.25, 1.0]), 0.0, 1.0, 1),
+        ];
+        for (b, lo, hi, r) in cases {
+            let mut got = Vec::new();
+            for_each_piece(&b, lo, hi, r, |p, q| got.push((p, q)));
+            // Same pieces with the same orientation; the order may differ for a reversed
+            // interval (it does not matter for a sum).
+            let mut want = pieces(&b, lo, hi, r);
+            got.sort_by(|x, y| x.0.total_cmp(&y.0));
+            want.sort_by(|x, y| x.0.total_cmp(&y.0));
+            assert_eq!(got, want, "{b:?} {lo} {hi} {r}");
+        }
     }
 
     #[test]

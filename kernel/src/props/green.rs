@@ -16,7 +16,7 @@
 
 use glam::DVec2;
 
-use super::breaks::{pcurve_pieces, pieces, surface_breaks, Breaks};
+use super::breaks::{for_each_piece, pcurve_pieces, surface_breaks, Breaks};
 use super::quadrature::GaussRule;
 use crate::body::Body;
 use crate::geom::{Curve2, Surface, SurfaceDerivs};
@@ -106,14 +106,14 @@ fn inner_integral<const N: usize>(
     f: &impl Fn(&SurfaceDerivs) -> [f64; N],
 ) -> [f64; N] {
     let mut out = [0.0; N];
-    for (a, b) in pieces(ub, u0, uv.x, q.refine) {
+    for_each_piece(ub, u0, uv.x, q.refine, |a, b| {
         for (s, w) in q.rule.mapped(a, b) {
             let vals = f(&surf.derivs(s, uv.y));
             for k in 0..N {
                 out[k] += w * vals[k];
             }
         }
-    }
+    });
     out
 }
 
