@@ -11,9 +11,11 @@ use export::{ExportOptions, IgesMode, Part};
 
 fn freecadcmd() -> std::path::PathBuf {
     for name in ["freecadcmd", "FreeCADCmd"] {
-        if let Some(p) = std::env::var_os("PATH")
-            .and_then(|path| std::env::split_paths(&path).map(|d| d.join(name)).find(|p| p.exists()))
-        {
+        if let Some(p) = std::env::var_os("PATH").and_then(|path| {
+            std::env::split_paths(&path)
+                .map(|d| d.join(name))
+                .find(|p| p.exists())
+        }) {
             return p;
         }
     }
@@ -33,7 +35,15 @@ fn catalogue_reads_in_freecad_as_the_same_solid() {
         let igs = dir.path().join(format!("{}.igs", fx.name));
         export::write_iges(&part, &igs, &ExportOptions::default()).unwrap();
         let faces = dir.path().join(format!("{}_faces.igs", fx.name));
-        export::write_iges(&part, &faces, &ExportOptions { iges_mode: IgesMode::Faces, ..Default::default() }).unwrap();
+        export::write_iges(
+            &part,
+            &faces,
+            &ExportOptions {
+                iges_mode: IgesMode::Faces,
+                ..Default::default()
+            },
+        )
+        .unwrap();
         files.extend([step, igs, faces]);
     }
     let list = dir.path().join("list.json");
@@ -48,8 +58,11 @@ fn catalogue_reads_in_freecad_as_the_same_solid() {
         .output()
         .expect("run freecadcmd");
     let text = String::from_utf8_lossy(&out.stdout);
-    let results: Vec<serde_json::Value> =
-        text.lines().filter_map(|l| l.strip_prefix("RESULT ")).map(|l| serde_json::from_str(l).unwrap()).collect();
+    let results: Vec<serde_json::Value> = text
+        .lines()
+        .filter_map(|l| l.strip_prefix("RESULT "))
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
     assert!(
         results.len() == files.len() && text.lines().any(|l| l == "DONE"),
         "freecadcmd gave {} of {} results; stderr: {}",
@@ -67,7 +80,11 @@ fn catalogue_reads_in_freecad_as_the_same_solid() {
             assert_eq!(r["valid"].as_bool(), Some(true), "{label}: invalid");
             assert_eq!(r["closed"].as_bool(), Some(true), "{label}: open");
             let v = common::f(r, "volume");
-            assert!((v - ours.volume).abs() <= 1e-6 * ours.volume, "{label}: volume {v} vs ours {}", ours.volume);
+            assert!(
+                (v - ours.volume).abs() <= 1e-6 * ours.volume,
+                "{label}: volume {v} vs ours {}",
+                ours.volume
+            );
             println!("{label}: volume {v:.12} (ours {:.12})", ours.volume);
         }
     }

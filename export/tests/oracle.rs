@@ -14,9 +14,96 @@ use export::{ExportOptions, IgesMode, Part};
 /// The sewing tolerance the faces mode must close at (the issue asks 1e-5 or finer).
 const SEW_TOL: f64 = 1e-6;
 
+/// Solids beyond the catalogue that exercise B-spline edges and swept B-spline faces: a
+/// D-shaped profile closed by a cubic B-spline, and one closed by a rational quadratic
+/// (a NURBS quarter circle), extruded. Their "exact" values are `kernel::props`.
+fn bspline_bodies() -> Vec<kernel::fixtures::Fixture> {
+    use kernel::geom::{Curve2, Interval, NurbsCurve2};
+    use kernel::math::{DVec2, DVec3, Frame};
+    use kernel::ops::{extrude, Extent, Profile, ProfileLoop, ProfileSegment};
+    let tol = kernel::Tolerance::default();
+    let seg = |src: &str, curve: Curve2, lo: f64, hi: f64| ProfileSegment {
+        source: src.into(),
+        curve,
+        range: Interval::new(lo, hi),
+    };
+    let line = |src: &str, a: DVec2, b: DVec2| seg(src, Curve2::line(a, b - a), 0.0, 1.0);
+    let cubic = NurbsCurve2 {
+        degree: 3,
+        knots: vec![0.0, 0.0, 0.0, 0.0, 0.5, 1.0, 1.0, 1.0, 1.0],
+        ctrl: vec![
+            DVec2::new(10.0, 0.0),
+            DVec2::new(12.0, 3.0),
+            DVec2::new(8.0, 6.0),
+            DVec2::new(4.0, 8.0),
+            DVec2::new(0.0, 6.0),
+        ],
+        weights: None,
+    };
+    let h = std::f64::consts::FRAC_1_SQRT_2;
+    let quarter = NurbsCurve2 {
+        degree: 2,
+        knots: vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0],
+        ctrl: vec![
+            DVec2::new(5.0, 0.0),
+            DVec2::new(5.0, 5.0),
+            DVec2::new(0.0, 5.0),
+        ],
+        weights: Some(vec![1.0, h, 1.0]),
+    };
+    let mut out = Vec::new();
+    let frame = Frame::from_z_x(
+        DVec3::new(2.0, -1.0, 0.5),
+        DVec3::new(0.2, -0.3, 1.0),
+        DVec3::X,
+    )
+    .expect("frame");
+    for (name, curve, end) in [
+        ("bspline_d_extruded", cubic, DVec2::new(0.0, 6.0)),
+        ("nurbs_quarter_extruded", quarter, DVec2::new(0.0, 5.0)),
+    ] {
+        let start = curve.ctrl[0];
+        let profile = Profile {
+            id: "skb".into(),
+            plane: frame,
+            outer: ProfileLoop {
+                segments: vec![
+                    line("skb.l1", DVec2::ZERO, start),
+                    seg("skb.b1", Curve2::Nurbs(curve), 0.0, 1.0),
+                    line("skb.l2", end, DVec2::ZERO),
+                ],
+            },
+            holes: vec![],
+        };
+        let body = extrude("padb", &profile, Extent::Distance(4.0), &tol)
+            .expect("extrude a B-spline profile")
+            .0;
+        let m = kernel::props::mass_properties(&body, &kernel::props::PropsOptions::default())
+            .expect("props");
+        out.push(kernel::fixtures::Fixture {
+            name,
+            body,
+            exact: kernel::fixtures::Exact {
+                volume: m.volume,
+                area: m.area,
+                centroid: m.centroid,
+            },
+        });
+    }
+    // The quarter disc's closed form checks props (and so the reference) on the rational one.
+    let q = &out[1];
+    assert!(
+        (q.exact.volume - 0.25 * std::f64::consts::PI * 25.0 * 4.0).abs() < 1e-9 * q.exact.volume,
+        "quarter disc volume {}",
+        q.exact.volume
+    );
+    out
+}
+
 #[test]
 fn catalogue_round_trips_through_opencascade() {
-    let fixtures = kernel::fixtures::catalogue().expect("catalogue");
+    let mut fixtures = kernel::fixtures::catalogue().expect("catalogue");
+    fixtures.extend(bspline_bodies());
     assert!(fixtures.len() >= 2);
     let dir = tempfile::tempdir().unwrap();
     let mut files: Vec<(PathBuf, Option<f64>)> = Vec::new();
@@ -38,6 +125,9 @@ fn catalogue_round_trips_through_opencascade() {
         files.extend([(step, None), (igs, None), (faces, Some(SEW_TOL))]);
     }
     let results = read_back(&files);
+    if std::env::var_os("RECAD_KEEP").is_some() {
+        let _ = dir.keep();
+    }
     for (k, fx) in fixtures.iter().enumerate() {
         let ours = ours(&fx.body);
         // Our reference itself against the fixture's closed form.

@@ -131,6 +131,10 @@ pub const GPROP_EXACT_AREA: [&str; 5] = ["Plane", "Cylinder", "Cone", "Sphere", 
 /// mesh of the same read-back face gives 161.09 from below): an OpenCascade integration limit.
 pub const GPROP_SWEPT_AREA_REL: f64 = 2e-4;
 
+/// Relative volume and centroid error allowed for GProp on bodies with swept or B-spline
+/// faces (see `assert_solid_matches`).
+pub const GPROP_SWEPT_VOLUME_REL: f64 = 2e-5;
+
 /// Our face areas summed per OpenCascade surface-type name.
 pub fn area_by_type(body: &Body) -> std::collections::BTreeMap<String, f64> {
     let mut m = std::collections::BTreeMap::new();
@@ -223,8 +227,24 @@ pub fn assert_solid_matches(
     );
     let diag = (ours.max - ours.min).length();
     let close = |a: f64, b: f64, scale: f64| (a - b).abs() <= rel * scale;
+    // GProp integrates swept and B-spline faces only to ~1e-5 (its adaptive mode is worse):
+    // measured 5.3e-6 on the extruded cubic B-spline D profile, whose volume 264.1 is exact
+    // (checked by Gauss-Legendre on the same curve through OpenCascade's own evaluator).
+    let nurbs_edges = body
+        .edges
+        .iter()
+        .any(|e| matches!(e.curve, Some(Curve::Nurbs(_))));
+    let elementary = !nurbs_edges
+        && area_by_type(body)
+            .keys()
+            .all(|t| GPROP_EXACT_AREA.contains(&t.as_str()));
+    let vrel = if elementary {
+        rel
+    } else {
+        rel.max(GPROP_SWEPT_VOLUME_REL)
+    };
     assert!(
-        close(f(r, "volume"), ours.volume, ours.volume.abs()),
+        (f(r, "volume") - ours.volume).abs() <= vrel * ours.volume.abs(),
         "{label}: volume {} vs ours {}",
         f(r, "volume"),
         ours.volume
@@ -232,7 +252,7 @@ pub fn assert_solid_matches(
     // Area per surface type: elementary types at `rel`, swept / B-spline ones at GProp's limit.
     let theirs = &r["area_by_type"];
     for (t, a) in area_by_type(body) {
-        let tol = if GPROP_EXACT_AREA.contains(&t.as_str()) {
+        let tol = if !nurbs_edges && GPROP_EXACT_AREA.contains(&t.as_str()) {
             rel
         } else {
             rel.max(GPROP_SWEPT_AREA_REL)
@@ -257,7 +277,7 @@ pub fn assert_solid_matches(
     }
     let c = vec3(&r["centroid"]);
     assert!(
-        c.distance(ours.centroid) <= rel * diag,
+        c.distance(ours.centroid) <= vrel * diag,
         "{label}: centroid {c} vs ours {}",
         ours.centroid
     );
