@@ -90,6 +90,54 @@ fn bspline_bodies() -> Vec<kernel::fixtures::Fixture> {
             },
         });
     }
+    // A box whose top face lies on B-spline surfaces with the plane's own parametrisation
+    // (degree 1 x 2, control points on the plane), once polynomial and once in the rational
+    // form with unit weights: NURBS faces, exact volume, unchanged pcurves.
+    for (name, weights) in [
+        ("box_bspline_top", None),
+        ("box_rational_top", Some(vec![1.0; 6])),
+    ] {
+        let mut body = kernel::fixtures::catalogue()
+            .expect("catalogue")
+            .remove(0)
+            .body;
+        let top = body
+            .topo
+            .face_ids()
+            .find(|&f| body.face_name(f).role == "zmax")
+            .expect("zmax face");
+        let kernel::geom::Surface::Plane(pl) = body.surfaces[top.index()] else {
+            panic!("box faces are planes")
+        };
+        let (l, w) = (10.0, 20.0);
+        let f = pl.frame;
+        let ctrl = (0..2)
+            .flat_map(|i| {
+                (0..3).map(move |j| f.origin + f.x * (l * i as f64) + f.y * (0.5 * w * j as f64))
+            })
+            .collect();
+        body.surfaces[top.index()] = kernel::geom::Surface::Nurbs(kernel::geom::NurbsSurface {
+            degree_u: 1,
+            degree_v: 2,
+            knots_u: vec![0.0, 0.0, l, l],
+            knots_v: vec![0.0, 0.0, 0.0, w, w, w],
+            nu: 2,
+            nv: 3,
+            ctrl,
+            weights,
+        });
+        let report = kernel::check::check(&body, &tol);
+        assert!(report.is_valid(), "{name}: {report}");
+        out.push(kernel::fixtures::Fixture {
+            name,
+            body,
+            exact: kernel::fixtures::Exact {
+                volume: 6000.0,
+                area: 2200.0,
+                centroid: DVec3::new(4.0, 12.0, 18.0),
+            },
+        });
+    }
     // The quarter disc's closed form checks props (and so the reference) on the rational one.
     let q = &out[1];
     assert!(
@@ -122,6 +170,13 @@ fn catalogue_round_trips_through_opencascade() {
             ..ExportOptions::default()
         };
         export::write_iges(&[part], &faces, &fopts).unwrap_or_else(|e| panic!("{}: {e}", fx.name));
+        if fx.name == "box_rational_top" {
+            let text = std::fs::read_to_string(&step).unwrap();
+            assert!(
+                text.contains("RATIONAL_B_SPLINE_SURFACE(((1.,1.,1.),(1.,1.,1.)))"),
+                "rational complex form written"
+            );
+        }
         files.extend([(step, None), (igs, None), (faces, Some(SEW_TOL))]);
     }
     let results = read_back(&files);
@@ -248,4 +303,60 @@ fn file_sizes_within_one_and_a_half_times_opencascade() {
         assert!(step <= 1.5 * os, "{}: STEP {step} > 1.5 x {os}", fx.name);
         assert!(iges <= 1.5 * oi, "{}: IGES {iges} > 1.5 x {oi}", fx.name);
     }
+}
+
+/// Two parts in one file, with a part colour and a face colour: OpenCascade reads two valid
+/// solids whose volumes are ours, XCAF sees both product names and both colours; the IGES
+/// file of the same parts reads as two solids too.
+#[test]
+fn several_parts_names_and_colours_read_back() {
+    let cat = kernel::fixtures::catalogue().unwrap();
+    let (bx, cyl) = (&cat[0], &cat[1]);
+    let mut a = Part::new("bracket_A", &bx.body);
+    a.colour = Some(export::Colour::new(1.0, 0.0, 0.0));
+    let mut b = Part::new("pin_B", &cyl.body);
+    b.face_colours = vec![Some(export::Colour::new(0.0, 0.5, 1.0))];
+    let dir = tempfile::tempdir().unwrap();
+    let step = dir.path().join("two.step");
+    let igs = dir.path().join("two.igs");
+    export::write_step(&[a.clone(), b.clone()], &step, &ExportOptions::default()).unwrap();
+    export::write_iges(&[a, b], &igs, &ExportOptions::default()).unwrap();
+    let r = read_back_items(&[
+        serde_json::json!({"path": step, "xcaf": true}),
+        serde_json::json!({"path": igs}),
+    ]);
+    let total = ours(&bx.body).volume + ours(&cyl.body).volume;
+    for (label, res) in [("two.step", &r[0]), ("two.igs", &r[1])] {
+        assert_read_clean(label, res);
+        assert_eq!(res["counts"]["solids"].as_u64(), Some(2), "{label}");
+        assert_eq!(res["valid"].as_bool(), Some(true), "{label}");
+        assert!(
+            (f(res, "volume") - total).abs() <= 1e-7 * total,
+            "{label}: {} vs {total}",
+            f(res, "volume")
+        );
+    }
+    let x = &r[0]["xcaf"];
+    let products: Vec<&str> = x["products"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|v| v.as_str())
+        .collect();
+    assert!(
+        products.contains(&"bracket_A") && products.contains(&"pin_B"),
+        "{x}"
+    );
+    let has = |key: &str, c: [f64; 3]| {
+        x[key]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|v| (0..3).all(|k| (v[k].as_f64().unwrap() - c[k]).abs() < 1e-6))
+    };
+    assert!(
+        has("solid_colours", [1.0, 0.0, 0.0]) || has("face_colours", [1.0, 0.0, 0.0]),
+        "part colour: {x}"
+    );
+    assert!(has("face_colours", [0.0, 0.5, 1.0]), "face colour: {x}");
 }

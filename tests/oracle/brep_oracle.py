@@ -3,7 +3,7 @@
 
 Usage: brep_oracle.py < request.json
 
-request: {"files": [{"path": "...", "sew": 1e-6 | null}, ...]}
+request: {"files": [{"path": "...", "sew": 1e-6 | null, "xcaf": true | absent}, ...]}
 Prints one JSON object per file on its own line (prefixed "RESULT "), in request order, then
 "DONE". Reals are printed at full precision (the tests compare to 1e-7 relative).
 
@@ -11,7 +11,8 @@ For each file: reader load/transfer fails and warnings, units, unique sub-shape 
 BRepCheck validity, shell closure, free edges, max tolerances, volume / area / centre of mass
 (GProp), optimal bounding box, and surface- and curve-type histograms. With "sew", faces
 are sewn at that tolerance into shells, closed shells made solids (orientation fixed by
-ShapeFix_Solid) and the same metrics reported under "sewn".
+ShapeFix_Solid) and the same metrics reported under "sewn". With "xcaf" (STEP), the product
+names and face / solid colours seen by the XCAF reader are reported under "xcaf".
 
 The Rust tests run this in a child process: a malformed IGES file can crash OpenCascade, and
 a crash then fails the test instead of taking the test runner down.
@@ -229,6 +230,52 @@ def read(path):
     return res, rd.OneShape()
 
 
+def srgb(linear):
+    """Linear RGB channel to sRGB (IEC 61966-2-1)."""
+    return 12.92 * linear if linear <= 0.0031308 else 1.055 * linear ** (1 / 2.4) - 0.055
+
+
+def xcaf_step(path):
+    """Product names, face names and colours as OpenCascade's XCAF reader sees them."""
+    from OCP.STEPCAFControl import STEPCAFControl_Reader
+    from OCP.TDocStd import TDocStd_Document
+    from OCP.TCollection import TCollection_ExtendedString
+    from OCP.XCAFDoc import XCAFDoc_DocumentTool, XCAFDoc_ColorSurf, XCAFDoc_ColorGen
+    from OCP.TDF import TDF_LabelSequence
+    from OCP.TDataStd import TDataStd_Name
+    from OCP.Quantity import Quantity_Color, Quantity_TOC_RGB
+    from OCP.TopExp import TopExp_Explorer
+    from OCP.TopAbs import TopAbs_FACE, TopAbs_SOLID
+    doc = TDocStd_Document(TCollection_ExtendedString("doc"))
+    rd = STEPCAFControl_Reader()
+    rd.SetColorMode(True)
+    rd.SetNameMode(True)
+    rd.ReadFile(path)
+    rd.Transfer(doc)
+    st = XCAFDoc_DocumentTool.ShapeTool_s(doc.Main())
+    ct = XCAFDoc_DocumentTool.ColorTool_s(doc.Main())
+    labels = TDF_LabelSequence()
+    st.GetFreeShapes(labels)
+    out = {"products": [], "face_colours": [], "solid_colours": []}
+    for i in range(1, labels.Length() + 1):
+        lab = labels.Value(i)
+        nm = TDataStd_Name()
+        if lab.FindAttribute(TDataStd_Name.GetID_s(), nm):
+            out["products"].append(nm.Get().ToExtString())
+        shape = st.GetShape_s(lab)
+        for kind, key in ((TopAbs_FACE, "face_colours"), (TopAbs_SOLID, "solid_colours")):
+            ex = TopExp_Explorer(shape, kind)
+            while ex.More():
+                c = Quantity_Color()
+                for ctype in (XCAFDoc_ColorSurf, XCAFDoc_ColorGen):
+                    if ct.GetColor(ex.Current(), ctype, c):
+                        # OpenCascade keeps linear RGB; STEP's COLOUR_RGB is sRGB.
+                        out[key].append([srgb(c.Red()), srgb(c.Green()), srgb(c.Blue())])
+                        break
+                ex.Next()
+    return out
+
+
 def main():
     req = json.load(sys.stdin)
     for item in req["files"]:
@@ -241,6 +288,8 @@ def main():
                 if shape is None or shape.IsNull():
                     raise RuntimeError("nothing transferred")
                 res.update(analyse(shape))
+                if item.get("xcaf"):
+                    res["xcaf"] = xcaf_step(path)
                 if item.get("sew"):
                     sinfo, solid = sew(shape, item["sew"])
                     s = analyse(solid)

@@ -30,15 +30,23 @@ pub fn repo_root() -> PathBuf {
 
 /// Reads every `(path, sew tolerance)` back in one OpenCascade process; one JSON per file.
 pub fn read_back(files: &[(PathBuf, Option<f64>)]) -> Vec<Value> {
+    let items: Vec<Value> = files
+        .iter()
+        .map(|(p, s)| serde_json::json!({"path": p, "sew": s}))
+        .collect();
+    read_back_items(&items)
+}
+
+/// Like [`read_back`] with request items given in full (`{"path", "sew", "xcaf"}`).
+pub fn read_back_items(items: &[Value]) -> Vec<Value> {
+    let files = items;
     let py = oracle_python();
     assert!(
         py.exists(),
         "oracle python {py:?} missing: run scripts/setup-oracle.sh (or set RECAD_ORACLE_PYTHON)"
     );
     let script = repo_root().join("tests/oracle/brep_oracle.py");
-    let req = serde_json::json!({
-        "files": files.iter().map(|(p, s)| serde_json::json!({"path": p, "sew": s})).collect::<Vec<_>>()
-    });
+    let req = serde_json::json!({ "files": items });
     let mut child = Command::new(&py)
         .arg(&script)
         .stdin(Stdio::piped())
