@@ -42,6 +42,8 @@ pub(crate) struct UvVertex {
     pub pos: Point2<f64>,
     pub uv: DVec2,
     pub p3: DVec3,
+    /// The surface's unit natural normal at `uv` (not yet flipped for a reversed face).
+    pub normal: DVec3,
     pub id: u32,
 }
 
@@ -269,6 +271,7 @@ pub fn mesh_face(
                         pos: Point2::new(q.x, q.y),
                         uv: p.uv,
                         p3: p.p3,
+                        normal: surface.normal(p.uv.x, p.uv.y),
                         id: p.id,
                     });
                     index.insert(key, verts.len() - 1);
@@ -303,8 +306,8 @@ pub fn mesh_face(
         });
     }
 
-    let max_deviation = refine::refine(&mut cdt, surface, reversed, &metric, opts, MAX_FACE_POINTS)
-        .map_err(|e| match e {
+    let max_deviation =
+        refine::refine(&mut cdt, surface, &metric, opts, MAX_FACE_POINTS).map_err(|e| match e {
             refine::RefineError::Budget => TessError::TooManyPoints {
                 face: fname(),
                 limit: MAX_FACE_POINTS,
@@ -319,7 +322,7 @@ pub fn mesh_face(
             },
         })?;
 
-    let mut out = emit(&mut cdt, surface, reversed, positions);
+    let mut out = emit(&mut cdt, reversed, positions);
     out.max_deviation = max_deviation;
     Ok(out)
 }
@@ -395,6 +398,7 @@ fn grid_nodes(
                     pos: Point2::new(q.x, q.y),
                     uv,
                     p3,
+                    normal: surface.normal(uv.x, uv.y),
                     id: NO_ID,
                 });
             }
@@ -416,7 +420,7 @@ pub(crate) fn segment_distance(q: DVec2, a: DVec2, b: DVec2) -> f64 {
 }
 
 /// Numbers the interior points, then returns the kept triangles, outward, with normals.
-fn emit(cdt: &mut Cdt, surface: &Surface, reversed: bool, positions: &mut Vec<DVec3>) -> FaceMesh {
+fn emit(cdt: &mut Cdt, reversed: bool, positions: &mut Vec<DVec3>) -> FaceMesh {
     let inside = refine::classify(cdt);
     let mut used = vec![false; cdt.num_vertices()];
     for f in cdt.inner_faces() {
@@ -445,7 +449,7 @@ fn emit(cdt: &mut Cdt, surface: &Surface, reversed: bool, positions: &mut Vec<DV
         if a == b || b == c || a == c {
             continue; // two corners on one pole: the triangle collapses
         }
-        let n = vs.map(|v| sign * surface.normal(v.uv.x, v.uv.y));
+        let n = vs.map(|v| sign * v.normal);
         if reversed {
             out.triangles.push([a, c, b]);
             out.normals.push([n[0], n[2], n[1]]);

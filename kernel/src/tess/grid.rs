@@ -60,6 +60,29 @@ impl FaceMetric {
                 step_v = step_v.min(opts.arc_step(kappa) / lv);
             }
         }
+        // A grid cell is split along a diagonal, whose sagitta on a doubly curved surface (a
+        // sphere) exceeds that of its sides: shrink both steps until the diagonals' sagitta,
+        // |n . (Suu du^2 +- 2 Suv du dv + Svv dv^2)| / 8, meets the chord tolerance too.
+        if step_u.is_finite() && step_v.is_finite() {
+            let mut worst = 0.0f64;
+            for d in &samples {
+                let n = d.du.cross(d.dv).normalize_or_zero();
+                let (l, m, nn) = (n.dot(d.duu), n.dot(d.duv), n.dot(d.dvv));
+                for sgn in [1.0, -1.0] {
+                    let s = (l * step_u * step_u
+                        + 2.0 * sgn * m * step_u * step_v
+                        + nn * step_v * step_v)
+                        .abs()
+                        / 8.0;
+                    worst = worst.max(s);
+                }
+            }
+            if worst > opts.chord_tol {
+                let k = (opts.chord_tol / worst).sqrt();
+                step_u *= k;
+                step_v *= k;
+            }
+        }
         let cells = |len: f64, step: f64| -> usize {
             if !(step.is_finite() && step > 0.0) || !(len > 0.0) {
                 1
