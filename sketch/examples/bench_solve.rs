@@ -1,7 +1,7 @@
 //! Solve-time benchmark: chains of tangent lines and arcs (alternating left and right turns)
 //! with about 10, 100 and 1,000 constraints, solved from a perturbed drawing, then re-solved
 //! from that solution after one dimension change (the first line's length, which moves every
-//! later entity). Prints microseconds; with and without the rank analysis (DOF/diagnostics).
+//! later entity). Prints microseconds (best of 5); with and without the rank analysis (DOF/diagnostics).
 //!
 //! Run: `cargo run --release -p recad-sketch --example bench_solve`
 
@@ -140,10 +140,19 @@ fn chain(pairs: usize) -> Sketch {
     }
 }
 
-fn time_us<T>(f: impl FnOnce() -> T) -> (T, f64) {
-    let t = Instant::now();
-    let r = f();
-    (r, t.elapsed().as_secs_f64() * 1e6)
+/// Repetitions per measurement; the best is printed (the machine is shared).
+const REPEATS: usize = 5;
+
+fn time_us<T>(f: impl Fn() -> T) -> (T, f64) {
+    let mut best = f64::INFINITY;
+    let mut out = None;
+    for _ in 0..REPEATS {
+        let t = Instant::now();
+        let r = f();
+        best = best.min(t.elapsed().as_secs_f64() * 1e6);
+        out = Some(r);
+    }
+    (out.expect("REPEATS > 0"), best)
 }
 
 fn main() {
@@ -165,6 +174,8 @@ fn main() {
         changed.set_dimension("L0", 12.0);
         let (re, t_resolve) = time_us(|| sketch::solve(&changed, &full).expect("re-solve"));
         assert_eq!(re.dof, 0);
+        assert_eq!((sol.status, re.status), (sketch::Status::WellConstrained, sketch::Status::WellConstrained));
+        eprintln!("steps {} iterations {} | re-solve steps {} iterations {}", sol.steps, sol.iterations, re.steps, re.iterations);
         let (_, t_solve_fast) = time_us(|| sketch::solve(&sk, &fast).expect("chain solves"));
         let (_, t_resolve_fast) = time_us(|| sketch::solve(&changed, &fast).expect("re-solve"));
         println!("{n_cons:>12} {unknowns:>8} {:>8} {t_solve:>14.0} {t_resolve:>16.0} {t_solve_fast:>14.0} {t_resolve_fast:>16.0}", sol.dof);
