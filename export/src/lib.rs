@@ -27,8 +27,9 @@ pub use stl::{stl_bytes, write_body_stl, write_stl, write_stl_to, StlFormat, Stl
 
 use std::path::Path;
 
-/// Writes `parts` to `path` in the format its extension names (`.step`/`.stp`, `.igs`/`.iges`;
-/// case-insensitive). IGES uses `opts.iges_mode`.
+/// Writes `parts` to `path` in the format its extension names (`.step`/`.stp`, `.igs`/`.iges`,
+/// `.stl`; case-insensitive). IGES uses `opts.iges_mode`; STL is binary, tessellated with the
+/// default `TessOptions` (chord 0.01 mm, 15 degrees), one part per file.
 ///
 /// # Errors
 /// `UnknownFormat` for another extension; otherwise the chosen writer's errors.
@@ -40,10 +41,25 @@ pub fn write_by_extension(path: &Path, parts: &[Part], opts: &ExportOptions) -> 
     match ext.as_str() {
         "step" | "stp" => write_step(parts, path, opts),
         "igs" | "iges" => write_iges(parts, path, opts),
+        "stl" => write_parts_stl(parts, path, opts),
         _ => Err(ExportError::UnknownFormat {
             path: path.to_path_buf(),
         }),
     }
+}
+
+/// STL for [`write_by_extension`]: the single part's body through [`stl::write_body_stl`].
+fn write_parts_stl(parts: &[Part], path: &Path, opts: &ExportOptions) -> Result<()> {
+    check_parts(parts, opts)?;
+    if parts.len() != 1 {
+        return Err(ExportError::UnsupportedGeometry {
+            format: "STL",
+            what: format!("{} parts in one file (write one STL per part)", parts.len()),
+        });
+    }
+    let p = &parts[0];
+    let stl_opts = StlOptions { name: p.name.clone(), ..StlOptions::default() };
+    write_body_stl(&p.name, p.body, path, &kernel::tess::TessOptions::default(), &stl_opts, &opts.tolerance)
 }
 
 /// The checks every writer runs before writing anything: at least one part, valid colours,

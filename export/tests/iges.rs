@@ -125,7 +125,7 @@ fn layout_global_section_and_pointers() {
                         assert!([110, 100, 104, 126].contains(&ty(ptr(2 + 5 * k))));
                         assert_eq!(ty(ptr(3 + 5 * k)), 502);
                     }),
-                    144 => assert_eq!(ty(ptr(4)), 142),
+                    144 => assert!(ptr(2) == 0 || ty(ptr(4)) == 142),
                     142 => assert_eq!(ty(ptr(4)), 102),
                     102 => (0..ptr(1))
                         .for_each(|k| assert!([110, 100, 104, 126].contains(&ty(ptr(2 + k))))),

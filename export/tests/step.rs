@@ -55,7 +55,7 @@ fn units_context_is_alphabetical_and_every_reference_resolves() {
         "GEOMETRIC_REPRESENTATION_CONTEXT",
         "GLOBAL_UNCERTAINTY_ASSIGNED_CONTEXT",
         "GLOBAL_UNIT_ASSIGNED_CONTEXT",
-        "REPRESENTATION_CONTEXT(",
+        ")REPRESENTATION_CONTEXT(",
     ];
     let pos: Vec<usize> = order.iter().map(|k| ctx.find(k).unwrap()).collect();
     assert!(pos.windows(2).all(|w| w[0] < w[1]), "{ctx}");
@@ -188,6 +188,23 @@ fn write_by_extension_picks_the_format() {
             assert!(t.starts_with(head), "{name}");
         }
     }
+    // STL: binary, 84-byte header and count, 50 bytes per triangle.
+    let stl = dir.path().join("a.stl");
+    export::write_by_extension(&stl, &parts, &ExportOptions::default()).unwrap();
+    let bytes = std::fs::read(&stl).unwrap();
+    let n = u32::from_le_bytes(bytes[80..84].try_into().unwrap()) as usize;
+    assert!(
+        n >= 12 && bytes.len() == 84 + 50 * n,
+        "{n} triangles, {} bytes",
+        bytes.len()
+    );
+    let two = [Part::new("a", &fx.body), Part::new("b", &fx.body)];
+    assert!(export::write_by_extension(
+        &dir.path().join("two.stl"),
+        &two,
+        &ExportOptions::default()
+    )
+    .is_err());
     let e =
         export::write_by_extension(&dir.path().join("a.dxf"), &parts, &ExportOptions::default())
             .unwrap_err();
