@@ -86,12 +86,23 @@ pub struct SketchSpec {
     pub id: String,
     pub plane: PlaneSpec,
     pub entities: Vec<Spanned<EntitySpec>>,
+    /// Constraints with the sketch solver's keys (`{ id, type, ... }`, see `sketch::spec`);
+    /// `value` may be an expression; angles in degrees. Entity geometry is the initial guess.
+    #[serde(default)]
+    pub constraints: Vec<Spanned<toml::Table>>,
 }
 
-/// A sketch entity with explicit geometry. Constraints arrive with the sketch solver.
+/// A sketch entity: its geometry (exact when the sketch has no constraints, the initial guess
+/// when it has).
 #[derive(Clone, Debug, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum EntitySpec {
+    Point {
+        id: String,
+        at: Point2Spec,
+        #[serde(default)]
+        construction: bool,
+    },
     Line {
         id: String,
         from: Point2Spec,
@@ -127,12 +138,10 @@ pub enum EntitySpec {
         #[serde(default)]
         construction: bool,
     },
-    /// A B-spline interpolated through `points` (degree 3 unless given).
+    /// A C2 cubic B-spline interpolated through `points` (at least 3).
     Bspline {
         id: String,
         points: Vec<Point2Spec>,
-        #[serde(default)]
-        degree: Option<usize>,
         #[serde(default)]
         construction: bool,
     },
@@ -141,7 +150,8 @@ pub enum EntitySpec {
 impl EntitySpec {
     pub fn id(&self) -> &str {
         match self {
-            EntitySpec::Line { id, .. }
+            EntitySpec::Point { id, .. }
+            | EntitySpec::Line { id, .. }
             | EntitySpec::Arc { id, .. }
             | EntitySpec::Circle { id, .. }
             | EntitySpec::Ellipse { id, .. }
@@ -150,7 +160,8 @@ impl EntitySpec {
     }
     pub fn construction(&self) -> bool {
         match self {
-            EntitySpec::Line { construction, .. }
+            EntitySpec::Point { construction, .. }
+            | EntitySpec::Line { construction, .. }
             | EntitySpec::Arc { construction, .. }
             | EntitySpec::Circle { construction, .. }
             | EntitySpec::Ellipse { construction, .. }

@@ -142,10 +142,15 @@ fn run_feature(model: &Model, spec: &FeatureSpec, params: &Params, tol: &Toleran
         .find(|s| s.get_ref().id == spec.sketch())
         .ok_or((fspan, ModelErrorKind::UnknownName { what: "sketch", name: spec.sketch().to_string() }))?;
     let sk_spec = sk.get_ref();
-    let evaluated = sketch_geom::evaluate_sketch(sk_spec, params).map_err(|(ent, k)| {
-        let off = ent
-            .and_then(|id| sk_spec.entities.iter().find(|e| e.get_ref().id() == id).map(|e| e.span().start))
-            .unwrap_or(sk.span().start);
+    let evaluated = sketch_geom::evaluate_sketch(sk_spec, params).map_err(|(part, k)| {
+        let off = match part {
+            sketch_geom::SketchPart::Entity(id) => {
+                sk_spec.entities.iter().find(|e| e.get_ref().id() == id).map(|e| e.span().start)
+            }
+            sketch_geom::SketchPart::Constraint(i) => sk_spec.constraints.get(i).map(|c| c.span().start),
+            sketch_geom::SketchPart::Whole => None,
+        }
+        .unwrap_or(sk.span().start);
         (off, k)
     })?;
     let profile = sketch_geom::build_profile(&evaluated).map_err(|k| (sk.span().start, k))?;
@@ -184,22 +189,11 @@ fn run_feature(model: &Model, spec: &FeatureSpec, params: &Params, tol: &Toleran
                     kernel::math::DVec2::new(eval(&dir[0])?, eval(&dir[1])?),
                 ),
                 AxisSpec::Entity(name) => {
-                    let src_name = format!("{}.{}", evaluated.id, name);
-                    let seg = evaluated
-                        .construction
-                        .iter()
-                        .chain(evaluated.segments.iter().map(|(s, _)| s))
-                        .find(|s| s.source == src_name)
-                        .ok_or((fspan, ModelErrorKind::UnknownName { what: "axis entity", name: name.clone() }))?;
-                    match &seg.curve {
-                        kernel::geom::Curve2::Line { .. } => (seg.start(), seg.end() - seg.start()),
-                        _ => {
-                            return Err((
-                                fspan,
-                                ModelErrorKind::InvalidValue { what: "revolve axis".into(), value: format!("'{name}' is not a line") },
-                            ))
-                        }
-                    }
+                    let (a, b) = sketch_geom::line_of(&evaluated, name).ok_or((
+                        fspan,
+                        ModelErrorKind::InvalidValue { what: "revolve axis".into(), value: format!("'{name}' is not a line of sketch '{}'", evaluated.id) },
+                    ))?;
+                    (a, b - a)
                 }
             };
             let plane = profile.plane;

@@ -1,39 +1,46 @@
-//! Sketch entities with explicit geometry -> kernel profiles.
+//! Model sketches -> the sketch solver -> kernel profiles.
 //!
-//! Entities are evaluated (parameters, degrees -> radians), construction geometry is set aside,
-//! closed entities (circles, ellipses) are loops of their own, and open entities are chained end
-//! to end into loops. The largest loop is the outer boundary; the others must lie inside it and
-//! become holes. Orientation, self-intersection and closure within tolerance are then checked
-//! by the kernel's profile validation in extrude/revolve.
-//!
-//! Once constraints arrive, the solved sketch replaces the explicit geometry; the chaining here
-//! stays the same.
+//! Entities and constraints are evaluated (parameters, degrees -> radians) into a
+//! [`sketch::Sketch`]; a sketch with constraints is solved (its entity geometry is the initial
+//! guess, so the solver keeps the engineer's orientation), one without is taken as written. The
+//! sketch crate then chains the non-construction entities into oriented regions, which become
+//! the kernel's [`Profile`] with each segment named after its entity (`sketch.entity`).
 
-use std::f64::consts::TAU;
-
-use kernel::geom::{Curve2, Interval};
 use kernel::math::{DVec2, DVec3, Frame};
 use kernel::ops::{Profile, ProfileLoop, ProfileSegment};
+use sketch::{Geometry, ProfileError, SolveOptions};
 
 use crate::error::ModelErrorKind;
-use crate::model::{EntitySpec, PlaneSpec, Point2Spec, Point3Spec, SketchSpec};
+use crate::model::{EntitySpec, PlaneSpec, Point2Spec, Point3Spec, SketchSpec, Value};
 use crate::params::Params;
 
 /// Largest gap (mm) between two entity ends that still counts as joined. Sketch coordinates in
 /// the file are written to a few decimals; anything wider is an open profile.
 pub const JOIN_TOLERANCE: f64 = 1e-6;
 
-/// An evaluated sketch: its plane and its segments (construction geometry kept apart).
+/// An evaluated (and, when constrained, solved) sketch.
 #[derive(Clone, Debug)]
 pub struct EvaluatedSketch {
     pub id: String,
     pub plane: Frame,
-    pub segments: Vec<(ProfileSegment, bool)>,
-    pub construction: Vec<ProfileSegment>,
+    /// The solver input (entity geometry as written, constraint values evaluated).
+    pub input: sketch::Sketch,
+    /// Entities with their final geometry (solved when the sketch has constraints).
+    pub entities: Vec<sketch::EntitySpec>,
+    /// The solve, when the sketch has constraints.
+    pub solution: Option<Result<sketch::Solution, sketch::SolveError>>,
 }
 
-fn p2(params: &Params, p: &Point2Spec) -> Result<DVec2, ModelErrorKind> {
-    Ok(DVec2::new(params.eval(&p[0])?, params.eval(&p[1])?))
+/// Where in the sketch an error belongs: an entity, a constraint (by index), or the sketch.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SketchPart {
+    Entity(String),
+    Constraint(usize),
+    Whole,
+}
+
+fn p2(params: &Params, p: &Point2Spec) -> Result<[f64; 2], ModelErrorKind> {
+    Ok([params.eval(&p[0])?, params.eval(&p[1])?])
 }
 
 fn p3(params: &Params, p: &Point3Spec) -> Result<DVec3, ModelErrorKind> {
@@ -67,216 +74,159 @@ fn positive(what: &str, id: &str, v: f64) -> Result<f64, ModelErrorKind> {
     }
 }
 
-/// Evaluates one entity into a segment; `true` when it is closed on its own.
-pub fn evaluate_entity(sketch: &str, params: &Params, e: &EntitySpec) -> Result<(ProfileSegment, bool), ModelErrorKind> {
-    let source = format!("{sketch}.{}", e.id());
-    let seg = |curve, range| ProfileSegment { source: source.clone(), curve, range };
-    Ok(match e {
+/// One model entity as a solver entity (degrees -> radians, values evaluated).
+pub fn to_solver_entity(params: &Params, e: &EntitySpec) -> Result<sketch::EntitySpec, ModelErrorKind> {
+    let geometry = match e {
+        EntitySpec::Point { at, .. } => Geometry::Point { at: p2(params, at)? },
         EntitySpec::Line { id, from, to, .. } => {
             let (a, b) = (p2(params, from)?, p2(params, to)?);
-            let len = a.distance(b);
+            let len = DVec2::from(a).distance(DVec2::from(b));
             if !(len > JOIN_TOLERANCE) {
                 return Err(ModelErrorKind::InvalidValue { what: format!("length of line '{id}'"), value: format!("{len}") });
             }
-            (seg(Curve2::line(a, (b - a) / len), Interval::new(0.0, len)), false)
+            Geometry::Line { start: a, end: b }
         }
         EntitySpec::Arc { id, center, radius, start_deg, end_deg, .. } => {
-            let c = p2(params, center)?;
-            let r = positive("radius", id, params.eval(radius)?)?;
             let a0 = params.eval(start_deg)?.to_radians();
             let mut a1 = params.eval(end_deg)?.to_radians();
             while a1 <= a0 {
-                a1 += TAU;
+                a1 += std::f64::consts::TAU;
             }
-            if a1 - a0 > TAU + 1e-12 {
-                a1 -= TAU;
+            if a1 - a0 >= std::f64::consts::TAU {
+                a1 -= std::f64::consts::TAU;
             }
-            (seg(Curve2::circle_ccw(c, r), Interval::new(a0, a1)), false)
+            Geometry::Arc { center: p2(params, center)?, radius: positive("radius", id, params.eval(radius)?)?, start_angle: a0, end_angle: a1 }
         }
         EntitySpec::Circle { id, center, radius, .. } => {
-            let c = p2(params, center)?;
-            let r = positive("radius", id, params.eval(radius)?)?;
-            (seg(Curve2::circle_ccw(c, r), Interval::new(0.0, TAU)), true)
+            Geometry::Circle { center: p2(params, center)?, radius: positive("radius", id, params.eval(radius)?)? }
         }
         EntitySpec::Ellipse { id, center, major, minor, angle_deg, .. } => {
-            let c = p2(params, center)?;
             let a = positive("major radius", id, params.eval(major)?)?;
             let b = positive("minor radius", id, params.eval(minor)?)?;
-            if b > a {
-                return Err(ModelErrorKind::InvalidValue {
-                    what: format!("ellipse '{id}'"),
-                    value: format!("minor radius {b} exceeds major radius {a}"),
-                });
-            }
-            let ang = match angle_deg {
+            let rotation = match angle_deg {
                 Some(v) => params.eval(v)?.to_radians(),
                 None => 0.0,
             };
-            let x = DVec2::new(ang.cos(), ang.sin());
-            let curve = Curve2::Ellipse { center: c, x, y: x.perp(), major: a, minor: b };
-            (seg(curve, Interval::new(0.0, TAU)), true)
+            Geometry::Ellipse { center: p2(params, center)?, major: a, minor: b, rotation }
         }
-        EntitySpec::Bspline { id, points, degree, .. } => {
-            let pts: Vec<DVec2> = points.iter().map(|p| p2(params, p)).collect::<Result<_, _>>()?;
-            let deg = degree.unwrap_or(3);
-            let curve = interpolate_bspline(&pts, deg).map_err(|e| ModelErrorKind::InvalidValue {
-                what: format!("B-spline '{id}'"),
-                value: e,
-            })?;
-            let range = curve.domain();
-            let closed = pts.len() > 2 && pts[0].distance(pts[pts.len() - 1]) <= JOIN_TOLERANCE;
-            (seg(Curve2::Nurbs(curve), range), closed)
+        EntitySpec::Bspline { points, .. } => {
+            Geometry::Bspline { points: points.iter().map(|p| p2(params, p)).collect::<Result<_, _>>()? }
         }
+    };
+    Ok(sketch::EntitySpec { id: e.id().to_string(), construction: e.construction(), external: false, geometry })
+}
+
+/// One model constraint (a TOML table with the solver's keys) with its values evaluated:
+/// `value` may be an expression, angles are degrees in the file; `at` points likewise.
+pub fn to_solver_constraint(params: &Params, table: &toml::Table) -> Result<sketch::ConstraintSpec, ModelErrorKind> {
+    let mut t = table.clone();
+    let id = t.get("id").and_then(|v| v.as_str()).unwrap_or("?").to_string();
+    let is_angle = t.get("type").and_then(|v| v.as_str()) == Some("angle");
+    let eval = |v: &toml::Value| -> Result<f64, ModelErrorKind> {
+        let val: Value = v.clone().try_into().map_err(|_| ModelErrorKind::InvalidValue {
+            what: format!("value of constraint '{id}'"),
+            value: v.to_string(),
+        })?;
+        params.eval(&val)
+    };
+    if let Some(v) = t.get("value").cloned() {
+        let x = eval(&v)?;
+        t.insert("value".into(), toml::Value::Float(if is_angle { x.to_radians() } else { x }));
+    }
+    if let Some(toml::Value::Array(a)) = t.get("at").cloned() {
+        let xs = a.iter().map(eval).collect::<Result<Vec<f64>, _>>()?;
+        t.insert("at".into(), toml::Value::Array(xs.into_iter().map(toml::Value::Float).collect()));
+    }
+    toml::Value::Table(t)
+        .try_into::<sketch::ConstraintSpec>()
+        .map_err(|e| ModelErrorKind::Syntax(format!("constraint '{id}': {}", e.message())))
+}
+
+/// Evaluates (and solves, when constrained) a sketch.
+pub fn evaluate_sketch(spec: &SketchSpec, params: &Params) -> Result<EvaluatedSketch, (SketchPart, ModelErrorKind)> {
+    let plane = plane_frame(params, &spec.plane).map_err(|k| (SketchPart::Whole, k))?;
+    let entities = spec
+        .entities
+        .iter()
+        .map(|e| to_solver_entity(params, e.get_ref()).map_err(|k| (SketchPart::Entity(e.get_ref().id().to_string()), k)))
+        .collect::<Result<Vec<_>, _>>()?;
+    let constraints = spec
+        .constraints
+        .iter()
+        .enumerate()
+        .map(|(i, c)| to_solver_constraint(params, c.get_ref()).map_err(|k| (SketchPart::Constraint(i), k)))
+        .collect::<Result<Vec<_>, _>>()?;
+    let input = sketch::Sketch { entities, constraints };
+    sketch::validate(&input).map_err(|e| (SketchPart::Whole, ModelErrorKind::Profile(format!("sketch '{}': {e}", spec.id))))?;
+    let (entities, solution) = if input.constraints.is_empty() {
+        (input.entities.clone(), None)
+    } else {
+        let sol = sketch::solve(&input, &SolveOptions::default());
+        let ents = match &sol {
+            Ok(s) => s.entities.clone(),
+            Err(_) => input.entities.clone(),
+        };
+        (ents, Some(sol))
+    };
+    Ok(EvaluatedSketch { id: spec.id.clone(), plane, input, entities, solution })
+}
+
+/// The kernel profile of an evaluated sketch: its one region (outer loop plus holes).
+///
+/// # Errors
+/// A failed solve, an open profile, a branch, a self-intersection, or several regions: each
+/// naming the sketch's entities as `sketch.entity`.
+pub fn build_profile(sk: &EvaluatedSketch) -> Result<Profile, ModelErrorKind> {
+    if let Some(Err(e)) = &sk.solution {
+        return Err(ModelErrorKind::Profile(format!("sketch '{}' does not solve: {e}", sk.id)));
+    }
+    let q = |ids: &[String]| ids.iter().map(|i| format!("{}.{i}", sk.id)).collect::<Vec<_>>().join(", ");
+    let opts = sketch::ProfileOptions { join_tolerance: JOIN_TOLERANCE };
+    let prof = sketch::profile(&sk.entities, &opts).map_err(|e| {
+        ModelErrorKind::Profile(match e {
+            ProfileError::Open { entities } => format!("open profile in sketch '{}': free ends on {}", sk.id, q(&entities)),
+            ProfileError::Branching { entities } => {
+                format!("sketch '{}' branches: more than two curves meet at one point: {}", sk.id, q(&entities))
+            }
+            ProfileError::SelfIntersection { a, b } => {
+                format!("sketch '{}' intersects itself: {} crosses {}", sk.id, q(&[a]), q(&[b]))
+            }
+            other => format!("sketch '{}': {other}", sk.id),
+        })
+    })?;
+    let mut regions = prof.regions.into_iter();
+    let region = regions
+        .next()
+        .ok_or_else(|| ModelErrorKind::Profile(format!("sketch '{}' has no closed profile", sk.id)))?;
+    if let Some(other) = regions.next() {
+        let first = |l: &sketch::ProfileLoop| l.edges.first().map(|e| format!("{}.{}", sk.id, e.entity)).unwrap_or_default();
+        return Err(ModelErrorKind::Profile(format!(
+            "sketch '{}' has separate regions (through {} and through {}); a feature takes one region",
+            sk.id,
+            first(&region.outer),
+            first(&other.outer)
+        )));
+    }
+    let to_loop = |l: &sketch::ProfileLoop| ProfileLoop {
+        segments: l
+            .edges
+            .iter()
+            // The sketch crate's edges already run in loop direction.
+            .map(|e| ProfileSegment { source: format!("{}.{}", sk.id, e.entity), curve: e.curve.clone(), range: e.range })
+            .collect(),
+    };
+    Ok(Profile {
+        id: sk.id.clone(),
+        plane: sk.plane,
+        outer: to_loop(&region.outer),
+        holes: region.holes.iter().map(to_loop).collect(),
     })
 }
 
-/// A B-spline of `degree` through `points` (chord-length parameters).
-fn interpolate_bspline(points: &[DVec2], degree: usize) -> Result<kernel::geom::NurbsCurve2, String> {
-    let opts = kernel::geom::nurbs::InterpolateOptions { degree, ..Default::default() };
-    kernel::geom::NurbsCurve2::interpolate(points, &opts).map_err(|e| e.to_string())
-}
-
-/// Evaluates every entity of a sketch.
-pub fn evaluate_sketch(spec: &SketchSpec, params: &Params) -> Result<EvaluatedSketch, (Option<String>, ModelErrorKind)> {
-    let plane = plane_frame(params, &spec.plane).map_err(|k| (None, k))?;
-    let mut segments = Vec::new();
-    let mut construction = Vec::new();
-    for e in &spec.entities {
-        let e = e.get_ref();
-        let (seg, closed) = evaluate_entity(&spec.id, params, e).map_err(|k| (Some(e.id().to_string()), k))?;
-        if e.construction() {
-            construction.push(seg);
-        } else {
-            segments.push((seg, closed));
-        }
-    }
-    Ok(EvaluatedSketch { id: spec.id.clone(), plane, segments, construction })
-}
-
-/// Chains an evaluated sketch's segments into a profile (outer loop plus holes).
-///
-/// # Errors
-/// `Profile` errors naming the entities: an open end, a branch (three entities meeting at a
-/// point), no closed loop, several separate regions, or a loop inside a hole.
-pub fn build_profile(sk: &EvaluatedSketch) -> Result<Profile, ModelErrorKind> {
-    let mut loops: Vec<ProfileLoop> = Vec::new();
-    let mut open: Vec<ProfileSegment> = Vec::new();
-    for (s, closed) in &sk.segments {
-        if *closed {
-            loops.push(ProfileLoop { segments: vec![s.clone()] });
-        } else {
-            open.push(s.clone());
-        }
-    }
-    let mut used = vec![false; open.len()];
-    let near = |a: DVec2, b: DVec2| a.distance(b) <= JOIN_TOLERANCE;
-    for first in 0..open.len() {
-        if used[first] {
-            continue;
-        }
-        used[first] = true;
-        let start = open[first].start();
-        let mut chain = vec![open[first].clone()];
-        loop {
-            let end = chain.last().map(|s| s.end()).unwrap_or(start);
-            if near(end, start) {
-                break;
-            }
-            let cands: Vec<(usize, bool)> = (0..open.len())
-                .filter(|&j| !used[j])
-                .filter_map(|j| {
-                    if near(open[j].start(), end) {
-                        Some((j, false))
-                    } else if near(open[j].end(), end) {
-                        Some((j, true))
-                    } else {
-                        None
-                    }
-                })
-                .collect();
-            match cands.as_slice() {
-                [] => {
-                    let last = chain.last().map(|s| s.source.clone()).unwrap_or_default();
-                    return Err(ModelErrorKind::Profile(format!(
-                        "open profile in sketch '{}': the end of '{}' at ({:.6}, {:.6}) meets no other entity",
-                        sk.id, last, end.x, end.y
-                    )));
-                }
-                [(j, rev)] => {
-                    used[*j] = true;
-                    chain.push(if *rev { open[*j].reversed() } else { open[*j].clone() });
-                }
-                many => {
-                    let names: Vec<&str> = many.iter().map(|(j, _)| open[*j].source.as_str()).collect();
-                    return Err(ModelErrorKind::Profile(format!(
-                        "sketch '{}' branches at ({:.6}, {:.6}): '{}' meets {}",
-                        sk.id,
-                        end.x,
-                        end.y,
-                        chain.last().map(|s| s.source.as_str()).unwrap_or(""),
-                        names.join(", ")
-                    )));
-                }
-            }
-        }
-        loops.push(ProfileLoop { segments: chain });
-    }
-    if loops.is_empty() {
-        return Err(ModelErrorKind::Profile(format!("sketch '{}' has no closed profile", sk.id)));
-    }
-    // The outer loop is the one enclosing the largest area.
-    let polys: Vec<Vec<DVec2>> = loops.iter().map(sample_loop).collect();
-    let areas: Vec<f64> = polys.iter().map(|p| signed_area(p).abs()).collect();
-    let outer_i = (0..loops.len()).max_by(|&a, &b| areas[a].total_cmp(&areas[b])).unwrap_or(0);
-    let mut holes = Vec::new();
-    for (i, l) in loops.iter().enumerate() {
-        if i == outer_i {
-            continue;
-        }
-        if !inside(&polys[outer_i], polys[i][0]) {
-            return Err(ModelErrorKind::Profile(format!(
-                "sketch '{}' has separate regions: the loop through '{}' lies outside the loop through '{}' (one feature takes one region)",
-                sk.id, l.segments[0].source, loops[outer_i].segments[0].source
-            )));
-        }
-        for (j, o) in loops.iter().enumerate() {
-            if j != i && j != outer_i && inside(&polys[j], polys[i][0]) {
-                return Err(ModelErrorKind::Profile(format!(
-                    "sketch '{}': the loop through '{}' lies inside the hole through '{}' (islands need a second feature)",
-                    sk.id, l.segments[0].source, o.segments[0].source
-                )));
-            }
-        }
-        holes.push(l.clone());
-    }
-    Ok(Profile { id: sk.id.clone(), plane: sk.plane, outer: loops[outer_i].clone(), holes })
-}
-
-/// A polygon through points of the loop (for classification only, never for geometry).
-fn sample_loop(l: &ProfileLoop) -> Vec<DVec2> {
-    const PER_SEGMENT: usize = 32;
-    let mut pts = Vec::new();
-    for s in &l.segments {
-        for k in 0..PER_SEGMENT {
-            pts.push(s.curve.point(s.range.lerp(k as f64 / PER_SEGMENT as f64)));
-        }
-    }
-    pts
-}
-
-fn signed_area(p: &[DVec2]) -> f64 {
-    let n = p.len();
-    (0..n).map(|i| p[i].perp_dot(p[(i + 1) % n])).sum::<f64>() * 0.5
-}
-
-fn inside(poly: &[DVec2], q: DVec2) -> bool {
-    let mut c = false;
-    let n = poly.len();
-    for i in 0..n {
-        let (a, b) = (poly[i], poly[(i + 1) % n]);
-        if (a.y > q.y) != (b.y > q.y) && q.x < a.x + (q.y - a.y) * (b.x - a.x) / (b.y - a.y) {
-            c = !c;
-        }
-    }
-    c
+/// The start and end of a line entity (for a revolve axis given by entity id).
+pub fn line_of(sk: &EvaluatedSketch, id: &str) -> Option<(DVec2, DVec2)> {
+    sk.entities.iter().find(|e| e.id == id).and_then(|e| match &e.geometry {
+        Geometry::Line { start, end } => Some((DVec2::from(*start), DVec2::from(*end))),
+        _ => None,
+    })
 }
