@@ -2,6 +2,8 @@
 
 pub mod build;
 pub mod exit;
+pub mod scan;
+pub mod sketch;
 
 use std::process::ExitCode;
 
@@ -19,10 +21,19 @@ pub struct Cli {
 pub enum Command {
     /// Regenerate a model and export its parts (STL, STEP, IGES by extension) and a report.
     Build(build::BuildArgs),
+    /// Solve the model's sketches: status, DOF, diagnostics, solved coordinates; SVG drawing.
+    Sketch(sketch::SketchArgs),
+    /// Scan processing: read, clean, orient, register, thin point clouds (writes PLY + JSON).
+    Scan {
+        #[command(subcommand)]
+        command: scan::ScanCommand,
+    },
 }
 
 pub fn run(cli: Cli) -> ExitCode {
     match cli.command {
         Command::Build(a) => build::run(&a),
+        Command::Sketch(a) => sketch::run(&a),
+        Command::Scan { command } => scan::run(&command),
     }
 }

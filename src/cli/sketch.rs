@@ -1,0 +1,125 @@
+//! `recad sketch MODEL [SKETCH_ID] [--set NAME=EXPR]... [--report FILE] [--svg FILE]`
+//!
+//! Solves the model's sketches and reports, per sketch, its status, degrees of freedom,
+//! diagnostics (naming constraint and entity ids) and solved coordinates; draws them as SVG.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::Args;
+use serde::Serialize;
+
+use features::params::Override;
+use sketch::SketchReport;
+
+use super::exit::{code, MODEL_FAILED, OK, USAGE_OR_IO};
+
+#[derive(Args, Debug)]
+pub struct SketchArgs {
+    /// The model file (TOML).
+    pub model: PathBuf,
+    /// Only this sketch.
+    pub sketch: Option<String>,
+    /// Override a parameter: NAME=EXPR (repeatable).
+    #[arg(long = "set", value_name = "NAME=EXPR")]
+    pub set: Vec<Override>,
+    /// Write `{"sketches": [...]}` (JSON) here.
+    #[arg(long, value_name = "FILE")]
+    pub report: Option<PathBuf>,
+    /// Draw the solved sketch with its dimensions (one file per sketch: `NAME.<id>.svg` when
+    /// several are drawn).
+    #[arg(long, value_name = "FILE")]
+    pub svg: Option<PathBuf>,
+}
+
+#[derive(Serialize)]
+struct Report {
+    sketches: Vec<SketchReport>,
+}
+
+fn svg_path(base: &Path, id: &str, several: bool) -> PathBuf {
+    if !several {
+        return base.to_path_buf();
+    }
+    let stem = base.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    base.with_file_name(format!("{stem}.{id}.svg"))
+}
+
+pub fn run(a: &SketchArgs) -> ExitCode {
+    let model = match features::load_model(&a.model) {
+        Ok(m) => m,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return code(if e.line == 0 { USAGE_OR_IO } else { MODEL_FAILED });
+        }
+    };
+    let params = match features::params::evaluate(&model, &a.set) {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return code(if e.file == "--set" { USAGE_OR_IO } else { MODEL_FAILED });
+        }
+    };
+    let chosen: Vec<_> = model.spec.sketches.iter().filter(|s| a.sketch.as_ref().is_none_or(|id| &s.get_ref().id == id)).collect();
+    if chosen.is_empty() {
+        eprintln!(
+            "error: {}: no sketch{}",
+            a.model.display(),
+            a.sketch.as_ref().map(|s| format!(" named '{s}'")).unwrap_or_default()
+        );
+        return code(USAGE_OR_IO);
+    }
+    let mut reports = Vec::new();
+    let mut failed = false;
+    let mut svgs = Vec::new();
+    for s in &chosen {
+        let spec = s.get_ref();
+        let ev = match features::sketch_geom::evaluate_sketch(spec, &params) {
+            Ok(ev) => ev,
+            Err((_, k)) => {
+                let (line, _) = model.source.line_col(s.span().start);
+                eprintln!("error: {}:{line}: sketch '{}': {k}", a.model.display(), spec.id);
+                failed = true;
+                continue;
+            }
+        };
+        // Solve even an unconstrained sketch: the report then shows its free DOF.
+        let result = match &ev.solution {
+            Some(r) => r.clone(),
+            None => sketch::solve(&ev.input, &sketch::SolveOptions::default()),
+        };
+        if let Err(e) = &result {
+            let (line, _) = model.source.line_col(s.span().start);
+            eprintln!("error: {}:{line}: sketch '{}': {e}", a.model.display(), spec.id);
+            failed = true;
+        }
+        let rep = SketchReport::new(&spec.id, &result, &ev.input.entities);
+        println!("sketch {}: {} (dof {})", spec.id, rep.status, rep.dof.map(|d| d.to_string()).unwrap_or_else(|| "-".into()));
+        svgs.push((spec.id.clone(), sketch::to_svg(&ev.input, &rep.entities)));
+        reports.push(rep);
+    }
+    if let Some(path) = &a.report {
+        let text = match serde_json::to_string_pretty(&Report { sketches: reports }) {
+            Ok(t) => t + "\n",
+            Err(e) => {
+                eprintln!("error: serialising the report: {e}");
+                return code(MODEL_FAILED);
+            }
+        };
+        if let Err(e) = export::atomic::write_atomic(path, text.as_bytes()) {
+            eprintln!("error: {}: {e}", path.display());
+            return code(USAGE_OR_IO);
+        }
+    }
+    if let Some(base) = &a.svg {
+        let several = svgs.len() > 1;
+        for (id, svg) in &svgs {
+            let p = svg_path(base, id, several);
+            if let Err(e) = export::atomic::write_atomic(&p, svg.as_bytes()) {
+                eprintln!("error: {}: {e}", p.display());
+                return code(USAGE_OR_IO);
+            }
+        }
+    }
+    code(if failed { MODEL_FAILED } else { OK })
+}
