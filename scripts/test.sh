@@ -16,8 +16,8 @@ if [ -f scripts/setup-freecad.sh ]; then
   bash scripts/setup-freecad.sh
 fi
 
-echo "== cargo test"
+echo "== cargo test (unit, integration and doc tests)"
 export CARGO_TERM_COLOR=never
-cargo test --workspace --all-targets --locked 2>&1
-echo "== doc tests"
-cargo test --workspace --doc --locked 2>&1
+cargo test --workspace --locked 2>&1
+echo "== benchmarks and examples still compile (they are run by scripts/bench.sh, never timed in tests)"
+cargo build --workspace --benches --examples --locked 2>&1
