@@ -1,4 +1,5 @@
 //! FreeCAD 0.20 (Debian, its own OpenCascade 7.6) as a second reader: every catalogue solid
+//! (and the B-spline edge and face solids of `common::bspline_bodies`)
 //! written as STEP, IGES 186 and IGES 144 reads with `Part.read` as one valid closed solid
 //! whose volume equals `kernel::props` within 1e-6 relative. All files go through one
 //! `freecadcmd` process. freecadcmd missing (scripts/setup-freecad.sh) fails the test.
@@ -25,7 +26,8 @@ fn freecadcmd() -> std::path::PathBuf {
 #[test]
 fn catalogue_reads_in_freecad_as_the_same_solid() {
     let exe = freecadcmd();
-    let fixtures = kernel::fixtures::catalogue().expect("catalogue");
+    let mut fixtures = kernel::fixtures::catalogue().expect("catalogue");
+    fixtures.extend(common::bspline_bodies());
     let dir = tempfile::tempdir().unwrap();
     let mut files = Vec::new();
     for fx in &fixtures {
@@ -80,8 +82,10 @@ fn catalogue_reads_in_freecad_as_the_same_solid() {
             assert_eq!(r["valid"].as_bool(), Some(true), "{label}: invalid");
             assert_eq!(r["closed"].as_bool(), Some(true), "{label}: open");
             let v = common::f(r, "volume");
+            // FreeCAD shares OpenCascade's GProp: same limit on swept / B-spline faces.
+            let vrel = common::gprop_volume_rel(&fx.body, 1e-6);
             assert!(
-                (v - ours.volume).abs() <= 1e-6 * ours.volume,
+                (v - ours.volume).abs() <= vrel * ours.volume,
                 "{label}: volume {v} vs ours {}",
                 ours.volume
             );

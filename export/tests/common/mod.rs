@@ -143,6 +143,24 @@ pub const GPROP_SWEPT_AREA_REL: f64 = 2e-4;
 /// faces (see `assert_solid_matches`).
 pub const GPROP_SWEPT_VOLUME_REL: f64 = 2e-5;
 
+/// The relative volume tolerance OpenCascade's GProp can meet on `body`: `rel` when every face
+/// is elementary and every edge a line or conic, else at most [`GPROP_SWEPT_VOLUME_REL`].
+pub fn gprop_volume_rel(body: &Body, rel: f64) -> f64 {
+    let nurbs_edges = body
+        .edges
+        .iter()
+        .any(|e| matches!(e.curve, Some(Curve::Nurbs(_))));
+    let elementary = !nurbs_edges
+        && area_by_type(body)
+            .keys()
+            .all(|t| GPROP_EXACT_AREA.contains(&t.as_str()));
+    if elementary {
+        rel
+    } else {
+        rel.max(GPROP_SWEPT_VOLUME_REL)
+    }
+}
+
 /// Our face areas summed per OpenCascade surface-type name.
 pub fn area_by_type(body: &Body) -> std::collections::BTreeMap<String, f64> {
     let mut m = std::collections::BTreeMap::new();
@@ -334,4 +352,138 @@ pub fn assert_read_clean(label: &str, r: &Value) {
             && u["name"].as_str() == Some("MM")
             && u["to_mm"].as_f64() == Some(1.0));
     assert!(mm, "{label}: units {u}");
+}
+
+/// Solids beyond the catalogue that exercise B-spline edges and swept B-spline faces: a
+/// D-shaped profile closed by a cubic B-spline, and one closed by a rational quadratic
+/// (a NURBS quarter circle), extruded. Their "exact" values are `kernel::props`.
+pub fn bspline_bodies() -> Vec<kernel::fixtures::Fixture> {
+    use kernel::geom::{Curve2, Interval, NurbsCurve2};
+    use kernel::math::{DVec2, DVec3, Frame};
+    use kernel::ops::{extrude, Extent, Profile, ProfileLoop, ProfileSegment};
+    let tol = kernel::Tolerance::default();
+    let seg = |src: &str, curve: Curve2, lo: f64, hi: f64| ProfileSegment {
+        source: src.into(),
+        curve,
+        range: Interval::new(lo, hi),
+    };
+    let line = |src: &str, a: DVec2, b: DVec2| seg(src, Curve2::line(a, b - a), 0.0, 1.0);
+    let cubic = NurbsCurve2 {
+        degree: 3,
+        knots: vec![0.0, 0.0, 0.0, 0.0, 0.5, 1.0, 1.0, 1.0, 1.0],
+        ctrl: vec![
+            DVec2::new(10.0, 0.0),
+            DVec2::new(12.0, 3.0),
+            DVec2::new(8.0, 6.0),
+            DVec2::new(4.0, 8.0),
+            DVec2::new(0.0, 6.0),
+        ],
+        weights: None,
+    };
+    let h = std::f64::consts::FRAC_1_SQRT_2;
+    let quarter = NurbsCurve2 {
+        degree: 2,
+        knots: vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0],
+        ctrl: vec![
+            DVec2::new(5.0, 0.0),
+            DVec2::new(5.0, 5.0),
+            DVec2::new(0.0, 5.0),
+        ],
+        weights: Some(vec![1.0, h, 1.0]),
+    };
+    let mut out = Vec::new();
+    let frame = Frame::from_z_x(
+        DVec3::new(2.0, -1.0, 0.5),
+        DVec3::new(0.2, -0.3, 1.0),
+        DVec3::X,
+    )
+    .expect("frame");
+    for (name, curve, end) in [
+        ("bspline_d_extruded", cubic, DVec2::new(0.0, 6.0)),
+        ("nurbs_quarter_extruded", quarter, DVec2::new(0.0, 5.0)),
+    ] {
+        let start = curve.ctrl[0];
+        let profile = Profile {
+            id: "skb".into(),
+            plane: frame,
+            outer: ProfileLoop {
+                segments: vec![
+                    line("skb.l1", DVec2::ZERO, start),
+                    seg("skb.b1", Curve2::Nurbs(curve), 0.0, 1.0),
+                    line("skb.l2", end, DVec2::ZERO),
+                ],
+            },
+            holes: vec![],
+        };
+        let body = extrude("padb", &profile, Extent::Distance(4.0), &tol)
+            .expect("extrude a B-spline profile")
+            .0;
+        let m = kernel::props::mass_properties(&body, &kernel::props::PropsOptions::default())
+            .expect("props");
+        out.push(kernel::fixtures::Fixture {
+            name,
+            body,
+            exact: kernel::fixtures::Exact {
+                volume: m.volume,
+                area: m.area,
+                centroid: m.centroid,
+            },
+        });
+    }
+    // A box whose top face lies on B-spline surfaces with the plane's own parametrisation
+    // (degree 1 x 2, control points on the plane), once polynomial and once in the rational
+    // form with unit weights: NURBS faces, exact volume, unchanged pcurves.
+    for (name, weights) in [
+        ("box_bspline_top", None),
+        ("box_rational_top", Some(vec![1.0; 6])),
+    ] {
+        let mut body = kernel::fixtures::catalogue()
+            .expect("catalogue")
+            .remove(0)
+            .body;
+        let top = body
+            .topo
+            .face_ids()
+            .find(|&f| body.face_name(f).role == "zmax")
+            .expect("zmax face");
+        let kernel::geom::Surface::Plane(pl) = body.surfaces[top.index()] else {
+            panic!("box faces are planes")
+        };
+        let (l, w) = (10.0, 20.0);
+        let f = pl.frame;
+        let ctrl = (0..2)
+            .flat_map(|i| {
+                (0..3).map(move |j| f.origin + f.x * (l * i as f64) + f.y * (0.5 * w * j as f64))
+            })
+            .collect();
+        body.surfaces[top.index()] = kernel::geom::Surface::Nurbs(kernel::geom::NurbsSurface {
+            degree_u: 1,
+            degree_v: 2,
+            knots_u: vec![0.0, 0.0, l, l],
+            knots_v: vec![0.0, 0.0, 0.0, w, w, w],
+            nu: 2,
+            nv: 3,
+            ctrl,
+            weights,
+        });
+        let report = kernel::check::check(&body, &tol);
+        assert!(report.is_valid(), "{name}: {report}");
+        out.push(kernel::fixtures::Fixture {
+            name,
+            body,
+            exact: kernel::fixtures::Exact {
+                volume: 6000.0,
+                area: 2200.0,
+                centroid: DVec3::new(4.0, 12.0, 18.0),
+            },
+        });
+    }
+    // The quarter disc's closed form checks props (and so the reference) on the rational one.
+    let q = &out[1];
+    assert!(
+        (q.exact.volume - 0.25 * std::f64::consts::PI * 25.0 * 4.0).abs() < 1e-9 * q.exact.volume,
+        "quarter disc volume {}",
+        q.exact.volume
+    );
+    out
 }
