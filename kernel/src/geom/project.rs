@@ -505,16 +505,35 @@ where
     F: Fn(f64, f64) -> [DVec3; 6],
     G: Fn(f64, f64) -> DVec3,
 {
+    let pts: Vec<DVec3> = us
+        .iter()
+        .flat_map(|&u| vs.iter().map(move |&v| (u, v)))
+        .map(|(u, v)| point(u, v))
+        .collect();
+    closest_on_surface_points(f, us, vs, &pts, ur, vr, p)
+}
+
+/// As [`closest_on_surface_grid`] with the grid points already evaluated: `pts[i * vs.len() +
+/// j]` is the point at `(us[i], vs[j])` (a surface can evaluate a whole grid much faster than
+/// point by point).
+#[allow(clippy::too_many_arguments)]
+pub fn closest_on_surface_points<F>(
+    f: &F,
+    us: &[f64],
+    vs: &[f64],
+    pts: &[DVec3],
+    ur: Interval,
+    vr: Interval,
+    p: DVec3,
+) -> DVec2
+where
+    F: Fn(f64, f64) -> [DVec3; 6],
+{
     let (nu, nv) = (us.len(), vs.len());
-    if nu == 0 || nv == 0 {
+    if nu == 0 || nv == 0 || pts.len() != nu * nv {
         return DVec2::new(ur.lo, vr.lo);
     }
-    let mut d = vec![0.0; nu * nv];
-    for (i, &u) in us.iter().enumerate() {
-        for (j, &v) in vs.iter().enumerate() {
-            d[i * nv + j] = point(u, v).distance_squared(p);
-        }
-    }
+    let d: Vec<f64> = pts.iter().map(|q| q.distance_squared(p)).collect();
     let is_min = |i: usize, j: usize| {
         let x = d[i * nv + j];
         (i == 0 || x <= d[(i - 1) * nv + j])

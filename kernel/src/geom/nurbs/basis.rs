@@ -27,6 +27,26 @@ pub(crate) fn find_span(knots: &[f64], degree: usize, n: usize, t: f64) -> usize
     degree + knots[degree + 1..=n].partition_point(|&k| k <= t)
 }
 
+/// The non-zero basis functions at `t` on `span` (A2.2): `n[j]` belongs to control point
+/// `span - degree + j`. The value-only fast path (no derivative table).
+#[inline]
+pub(crate) fn basis_funs(knots: &[f64], degree: usize, span: usize, t: f64, n: &mut BasisRow) {
+    let mut left = [0.0f64; MAX_ORDER];
+    let mut right = [0.0f64; MAX_ORDER];
+    n[0] = 1.0;
+    for j in 1..=degree {
+        left[j] = t - knots[span + 1 - j];
+        right[j] = knots[span + j] - t;
+        let mut saved = 0.0;
+        for r in 0..j {
+            let temp = n[r] / (right[r + 1] + left[j - r]);
+            n[r] = saved + right[r + 1] * temp;
+            saved = left[j - r] * temp;
+        }
+        n[j] = saved;
+    }
+}
+
 /// Basis functions and their derivatives up to order `nd` at `t` on `span` (A2.3).
 /// `ders[k][j]` is the `k`-th derivative of `N_{span - degree + j, degree}`. Rows beyond the
 /// degree are zero. Requires `degree <= MAX_DEGREE`, `knots[span] < knots[span + 1]`.
@@ -163,6 +183,11 @@ mod tests {
                 }
             }
             assert!((sum - 1.0).abs() < 1e-14, "partition of unity");
+            let mut n = [0.0; MAX_ORDER];
+            basis_funs(&k, p, span, t, &mut n);
+            for j in 0..=p {
+                assert!((n[j] - d[0][j]).abs() < 1e-15, "A2.2 agrees with A2.3");
+            }
         }
     }
 }

@@ -4,7 +4,7 @@
 //! Insertion and splitting act on homogeneous points `(w P, w)`, where they are linear, so a
 //! rational curve stays pointwise the same.
 
-use super::basis::{ders_basis, find_span, BasisRow, MAX_DEGREE, MAX_ORDER};
+use super::basis::{basis_funs, ders_basis, find_span, BasisRow, MAX_DEGREE, MAX_ORDER};
 use super::point::{binomial, CtrlPoint, Homog};
 use super::NurbsCurveG;
 use crate::error::{KernelError, Result};
@@ -183,12 +183,12 @@ impl<P: CtrlPoint> NurbsCurveG<P> {
         }
         let p = self.degree;
         let span = find_span(&self.knots, p, self.ctrl.len() - 1, t);
-        let mut d: [BasisRow; 1] = [[0.0; MAX_ORDER]];
-        ders_basis(&self.knots, p, span, t, &mut d);
+        let mut n: BasisRow = [0.0; MAX_ORDER];
+        basis_funs(&self.knots, p, span, t, &mut n);
         let (mut a, mut w) = (P::ZERO, 0.0);
         for j in 0..=p {
             let i = span - p + j;
-            let nw = d[0][j] * self.weight(i);
+            let nw = n[j] * self.weight(i);
             a = a + self.ctrl[i] * nw;
             w += nw;
         }

@@ -4,7 +4,7 @@
 
 use glam::{DAffine3, DVec2, DVec3, DVec4};
 
-use super::basis::{ders_basis, find_span, BasisRow, MAX_DEGREE, MAX_ORDER};
+use super::basis::{basis_funs, ders_basis, find_span, BasisRow, MAX_DEGREE, MAX_ORDER};
 use super::curve::{insert_knot_h, validate_knots, validate_weights};
 use super::NurbsSurface;
 use crate::error::{KernelError, Result};
@@ -169,8 +169,67 @@ impl NurbsSurface {
         if !self.evaluable() {
             return DVec3::NAN;
         }
-        let a = self.hom_derivs(u, v, 0)[0];
-        a.truncate() / a.w
+        let (pu, pv) = (self.degree_u, self.degree_v);
+        let (su, nu_b) = self.basis_u(u);
+        let (sv, nv_b) = self.basis_v(v);
+        self.tensor_point(su, &nu_b, sv, &nv_b, pu, pv)
+    }
+
+    /// Span and basis values along `u`.
+    #[inline]
+    fn basis_u(&self, u: f64) -> (usize, BasisRow) {
+        let s = find_span(&self.knots_u, self.degree_u, self.nu - 1, u);
+        let mut n = [0.0; MAX_ORDER];
+        basis_funs(&self.knots_u, self.degree_u, s, u, &mut n);
+        (s, n)
+    }
+
+    /// Span and basis values along `v`.
+    #[inline]
+    fn basis_v(&self, v: f64) -> (usize, BasisRow) {
+        let s = find_span(&self.knots_v, self.degree_v, self.nv - 1, v);
+        let mut n = [0.0; MAX_ORDER];
+        basis_funs(&self.knots_v, self.degree_v, s, v, &mut n);
+        (s, n)
+    }
+
+    #[inline]
+    fn tensor_point(
+        &self,
+        su: usize,
+        nu_b: &BasisRow,
+        sv: usize,
+        nv_b: &BasisRow,
+        pu: usize,
+        pv: usize,
+    ) -> DVec3 {
+        let mut acc = DVec4::ZERO;
+        for i in 0..=pu {
+            let row = (su - pu + i) * self.nv + (sv - pv);
+            let mut t = DVec4::ZERO;
+            for j in 0..=pv {
+                t += self.hom(row + j) * nv_b[j];
+            }
+            acc += t * nu_b[i];
+        }
+        acc.truncate() / acc.w
+    }
+
+    /// The points of the grid `us x vs`, row-major (`pts[i * vs.len() + j]`), with the basis
+    /// functions computed once per row and column.
+    pub fn grid_points(&self, us: &[f64], vs: &[f64]) -> Vec<DVec3> {
+        if !self.evaluable() {
+            return vec![DVec3::NAN; us.len() * vs.len()];
+        }
+        let bu: Vec<(usize, BasisRow)> = us.iter().map(|&u| self.basis_u(u)).collect();
+        let bv: Vec<(usize, BasisRow)> = vs.iter().map(|&v| self.basis_v(v)).collect();
+        let mut out = Vec::with_capacity(us.len() * vs.len());
+        for (su, nu_b) in &bu {
+            for (sv, nv_b) in &bv {
+                out.push(self.tensor_point(*su, nu_b, *sv, nv_b, self.degree_u, self.degree_v));
+            }
+        }
+        out
     }
 
     /// `[S, Su, Sv, Suu, Suv, Svv]` at `(u, v)` (A4.4 for rational surfaces).
@@ -199,15 +258,8 @@ impl NurbsSurface {
         }
         let us = grid_params(&self.knots_u, self.degree_u, self.nu);
         let vs = grid_params(&self.knots_v, self.degree_v, self.nv);
-        project::closest_on_surface_grid(
-            &|u, v| self.derivs(u, v),
-            |u, v| self.point(u, v),
-            &us,
-            &vs,
-            ur,
-            vr,
-            p,
-        )
+        let pts = self.grid_points(&us, &vs);
+        project::closest_on_surface_points(&|u, v| self.derivs(u, v), &us, &vs, &pts, ur, vr, p)
     }
 
     /// A bounding box: the box of the control points (convex hull property, positive weights).
