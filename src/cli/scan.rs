@@ -151,7 +151,13 @@ pub struct StageIo {
 pub struct NumList(pub Vec<f64>);
 
 fn parse_numbers(s: &str) -> Result<Vec<f64>, String> {
-    s.split(',').map(|t| t.trim().parse::<f64>().map_err(|_| format!("{t:?} is not a number"))).collect()
+    s.split(',')
+        .map(|t| {
+            t.trim()
+                .parse::<f64>()
+                .map_err(|_| format!("{t:?} is not a number"))
+        })
+        .collect()
 }
 
 fn parse_list(s: &str) -> Result<NumList, String> {
@@ -178,15 +184,23 @@ impl From<ReconError> for Failure {
             e => e,
         };
         let code = match inner {
-            ReconError::NoPlane { .. } | ReconError::NoOverlap { .. } | ReconError::Internal(_) => 1,
+            ReconError::NoPlane { .. } | ReconError::NoOverlap { .. } | ReconError::Internal(_) => {
+                1
+            }
             _ => 2,
         };
-        Failure { code, message: e.to_string() }
+        Failure {
+            code,
+            message: e.to_string(),
+        }
     }
 }
 
 fn usage(message: impl Into<String>) -> Failure {
-    Failure { code: 2, message: message.into() }
+    Failure {
+        code: 2,
+        message: message.into(),
+    }
 }
 
 /// Run a scan subcommand. Exit code 0 on success, 2 for bad input or I/O (message on stderr
@@ -222,7 +236,10 @@ fn load(path: &Path) -> Result<(PointCloud, usize), Failure> {
 
 /// Picked pairs: one pair per line, `sx sy sz tx ty tz` (comma or space separated, `#` comments).
 fn read_pairs(path: &Path) -> Result<(Vec<DVec3>, Vec<DVec3>), Failure> {
-    let text = std::fs::read_to_string(path).map_err(|source| ReconError::Io { path: path.into(), source })?;
+    let text = std::fs::read_to_string(path).map_err(|source| ReconError::Io {
+        path: path.into(),
+        source,
+    })?;
     let (mut s, mut t) = (Vec::new(), Vec::new());
     for (i, line) in text.lines().enumerate() {
         let line = line.trim();
@@ -232,7 +249,12 @@ fn read_pairs(path: &Path) -> Result<(Vec<DVec3>, Vec<DVec3>), Failure> {
         let v = parse_numbers(&line.split_whitespace().collect::<Vec<_>>().join(","))
             .map_err(|m| usage(format!("{}: line {}: {m}", path.display(), i + 1)))?;
         if v.len() != 6 {
-            return Err(usage(format!("{}: line {}: expected 6 numbers (source xyz, target xyz), got {}", path.display(), i + 1, v.len())));
+            return Err(usage(format!(
+                "{}: line {}: expected 6 numbers (source xyz, target xyz), got {}",
+                path.display(),
+                i + 1,
+                v.len()
+            )));
         }
         s.push(DVec3::new(v[0], v[1], v[2]));
         t.push(DVec3::new(v[3], v[4], v[5]));
@@ -248,7 +270,8 @@ fn report_path(output: &Path) -> PathBuf {
 
 fn save(output: &Path, cloud: &PointCloud, report: Value) -> Result<(), Failure> {
     write_cloud(output, cloud)?;
-    let text = serde_json::to_string_pretty(&report).map_err(|e| usage(format!("report: {e}")))? + "\n";
+    let text =
+        serde_json::to_string_pretty(&report).map_err(|e| usage(format!("report: {e}")))? + "\n";
     write_atomic(&report_path(output), text.as_bytes())?;
     Ok(())
 }
@@ -277,7 +300,14 @@ fn dispatch(cmd: &ScanCommand) -> Result<(), Failure> {
             println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
             Ok(())
         }
-        ScanCommand::Clean { io, k, std_ratio, radius, min_neighbors, podium } => {
+        ScanCommand::Clean {
+            io,
+            k,
+            std_ratio,
+            radius,
+            min_neighbors,
+            podium,
+        } => {
             let (c, dropped) = load(&io.input)?;
             let pb = spinner("statistical outlier removal");
             let idx = PointIndex::new(&c.positions)?;
@@ -297,7 +327,10 @@ fn dispatch(cmd: &ScanCommand) -> Result<(), Failure> {
             let mut pod = Value::Null;
             if let Some(t) = podium {
                 pb.set_message("podium plane (RANSAC)");
-                let (rest, p) = recon::plane::remove_podium(&out, &recon::plane::RansacOptions::with_threshold(*t))?;
+                let (rest, p) = recon::plane::remove_podium(
+                    &out,
+                    &recon::plane::RansacOptions::with_threshold(*t),
+                )?;
                 pod = json!({"threshold": t, "plane_normal": p.fit.plane.normal.to_array(), "plane_offset": p.fit.plane.offset,
                              "inliers": p.fit.inlier_count, "rms": p.fit.rms, "removed_below": p.removed_below});
                 out = rest;
@@ -315,8 +348,22 @@ fn dispatch(cmd: &ScanCommand) -> Result<(), Failure> {
             let g = KnnGraph::build(&c.positions, *k)?;
             let mut est = recon::normals::estimate(&c.positions, &g)?;
             let (orient, extra) = match viewpoint {
-                Some(v) => ("viewpoint", json!(recon::normals::orient_toward(&c.positions, &mut est.normals, *v))),
-                None => ("spanning_tree", json!(recon::normals::orient_consistently(&c.positions, &g, &mut est.normals)?)),
+                Some(v) => (
+                    "viewpoint",
+                    json!(recon::normals::orient_toward(
+                        &c.positions,
+                        &mut est.normals,
+                        *v
+                    )),
+                ),
+                None => (
+                    "spanning_tree",
+                    json!(recon::normals::orient_consistently(
+                        &c.positions,
+                        &g,
+                        &mut est.normals
+                    )?),
+                ),
             };
             pb.finish_and_clear();
             c.normals = Some(est.normals);
@@ -325,15 +372,34 @@ fn dispatch(cmd: &ScanCommand) -> Result<(), Failure> {
                 "k": k, "orientation": orient, "flipped_or_components": extra, "mean_surface_variation": mean_curv});
             save(&io.output, &c, rep)
         }
-        ScanCommand::Crop { io, bbox, sphere, half_space, outside } => {
+        ScanCommand::Crop {
+            io,
+            bbox,
+            sphere,
+            half_space,
+            outside,
+        } => {
             use recon::crop::Region;
             let sl = |v: &Option<NumList>| v.as_ref().map(|l| l.0.clone());
             let (bbox, sphere, half_space) = (sl(bbox), sl(sphere), sl(half_space));
             let region = match (bbox.as_deref(), sphere.as_deref(), half_space.as_deref()) {
-                (Some([a, b, c, d, e, f]), None, None) => Region::Box { min: DVec3::new(*a, *b, *c), max: DVec3::new(*d, *e, *f) },
-                (None, Some([x, y, z, r]), None) => Region::Sphere { center: DVec3::new(*x, *y, *z), radius: *r },
-                (None, None, Some([a, b, c, d, e, f])) => Region::HalfSpace { point: DVec3::new(*a, *b, *c), normal: DVec3::new(*d, *e, *f) },
-                _ => return Err(usage("crop needs one of --box (6 numbers), --sphere (4) or --half-space (6)")),
+                (Some([a, b, c, d, e, f]), None, None) => Region::Box {
+                    min: DVec3::new(*a, *b, *c),
+                    max: DVec3::new(*d, *e, *f),
+                },
+                (None, Some([x, y, z, r]), None) => Region::Sphere {
+                    center: DVec3::new(*x, *y, *z),
+                    radius: *r,
+                },
+                (None, None, Some([a, b, c, d, e, f])) => Region::HalfSpace {
+                    point: DVec3::new(*a, *b, *c),
+                    normal: DVec3::new(*d, *e, *f),
+                },
+                _ => {
+                    return Err(usage(
+                        "crop needs one of --box (6 numbers), --sphere (4) or --half-space (6)",
+                    ))
+                }
             };
             let (c, _) = load(&io.input)?;
             let out = recon::crop::crop(&c, &region, !outside)?;
@@ -350,7 +416,17 @@ fn dispatch(cmd: &ScanCommand) -> Result<(), Failure> {
                 "centroid": pa.centroid.to_array(), "axes_e1_e2_e3": pa.axes.map(|a| a.to_array()), "variances": pa.variances, "transform": matrix(&t)});
             save(&io.output, &out, rep)
         }
-        ScanCommand::Register { source, target, output, pairs, schedule, trim, k, merge, symmetry_tolerance } => {
+        ScanCommand::Register {
+            source,
+            target,
+            output,
+            pairs,
+            schedule,
+            trim,
+            k,
+            merge,
+            symmetry_tolerance,
+        } => {
             let schedule = &schedule.0;
             if schedule.is_empty() {
                 return Err(usage("register needs --schedule, e.g. --schedule 10,5,2 (match distances in file units)"));
@@ -369,20 +445,45 @@ fn dispatch(cmd: &ScanCommand) -> Result<(), Failure> {
                 Some(p) => {
                     let (s, t) = read_pairs(p)?;
                     let init = register::rigid_from_pairs(&s, &t).map_err(|e| e.in_file(p))?;
-                    (register::icp_point_to_plane(&src.positions, &tgt.positions, &est.normals, &ti, init, &opts)?, json!({"method": "pairs", "pairs": s.len()}))
+                    (
+                        register::icp_point_to_plane(
+                            &src.positions,
+                            &tgt.positions,
+                            &est.normals,
+                            &ti,
+                            init,
+                            &opts,
+                        )?,
+                        json!({"method": "pairs", "pairs": s.len()}),
+                    )
                 }
                 None => {
-                    let r = register::coarse_by_pca(&src.positions, &tgt.positions, &est.normals, &ti, &opts)?;
-                    let cands: Vec<Value> = r.candidates.iter().map(|(rmse, ov)| json!({"rmse": rmse, "overlap": ov})).collect();
-                    (r.icp.clone(), json!({"method": "pca", "chosen": r.candidate, "candidates": cands}))
+                    let r = register::coarse_by_pca(
+                        &src.positions,
+                        &tgt.positions,
+                        &est.normals,
+                        &ti,
+                        &opts,
+                    )?;
+                    let cands: Vec<Value> = r
+                        .candidates
+                        .iter()
+                        .map(|(rmse, ov)| json!({"rmse": rmse, "overlap": ov}))
+                        .collect();
+                    (
+                        r.icp.clone(),
+                        json!({"method": "pca", "chosen": r.candidate, "candidates": cands}),
+                    )
                 }
             };
-            let sym = symmetry_tolerance.and_then(|tol| symmetry::detect_axis(&tgt.positions, &ti, tol));
+            let sym =
+                symmetry_tolerance.and_then(|tol| symmetry::detect_axis(&tgt.positions, &ti, tol));
             pb.finish_and_clear();
             let moved = src.transformed(&icp.transform);
             let (out, merged) = match merge {
                 Some(r) => {
-                    let (m, rep) = register::merge_without_redundancy(&[tgt.clone(), moved.clone()], *r)?;
+                    let (m, rep) =
+                        register::merge_without_redundancy(&[tgt.clone(), moved.clone()], *r)?;
                     (m, serde_json::to_value(rep).unwrap_or(Value::Null))
                 }
                 None => (moved, Value::Null),
@@ -397,11 +498,22 @@ fn dispatch(cmd: &ScanCommand) -> Result<(), Failure> {
                 "merge": merged});
             save(output, &out, rep)
         }
-        ScanCommand::Thin { io, voxel, count, fraction, min_spacing, max_spacing, k } => {
+        ScanCommand::Thin {
+            io,
+            voxel,
+            count,
+            fraction,
+            min_spacing,
+            max_spacing,
+            k,
+        } => {
             let (c, _) = load(&io.input)?;
             let pb = spinner("thinning");
             let (out, params) = match (voxel, count, fraction) {
-                (Some(s), None, None) => (recon::thin::voxel(&c, *s)?, json!({"method": "voxel", "voxel": s})),
+                (Some(s), None, None) => (
+                    recon::thin::voxel(&c, *s)?,
+                    json!({"method": "voxel", "voxel": s}),
+                ),
                 (None, Some(n), None) => {
                     let (o, s) = recon::thin::to_count(&c, *n)?;
                     (o, json!({"method": "count", "target": n, "voxel": s}))
@@ -413,10 +525,24 @@ fn dispatch(cmd: &ScanCommand) -> Result<(), Failure> {
                         _ => recon::normals::estimate(&c.positions, &g)?.normals,
                     };
                     let maxs = max_spacing.unwrap_or(5.0 * g.median_spacing());
-                    let (kept, tol) = recon::thin::adaptive_to_fraction(&c.positions, &g, &normals, *f, *min_spacing, maxs)?;
-                    (c.select(&kept), json!({"method": "adaptive", "fraction": f, "tolerance": tol, "min_spacing": min_spacing, "max_spacing": maxs, "k": k}))
+                    let (kept, tol) = recon::thin::adaptive_to_fraction(
+                        &c.positions,
+                        &g,
+                        &normals,
+                        *f,
+                        *min_spacing,
+                        maxs,
+                    )?;
+                    (
+                        c.select(&kept),
+                        json!({"method": "adaptive", "fraction": f, "tolerance": tol, "min_spacing": min_spacing, "max_spacing": maxs, "k": k}),
+                    )
                 }
-                _ => return Err(usage("thin needs exactly one of --voxel, --count or --fraction")),
+                _ => {
+                    return Err(usage(
+                        "thin needs exactly one of --voxel, --count or --fraction",
+                    ))
+                }
             };
             pb.finish_and_clear();
             let rep = json!({"stage": "thin", "input": io.input.display().to_string(), "points_in": c.len(), "points_out": out.len(), "parameters": params});
