@@ -174,8 +174,14 @@ fn main() {
         changed.set_dimension("L0", 12.0);
         let (re, t_resolve) = time_us(|| sketch::solve(&changed, &full).expect("re-solve"));
         assert_eq!(re.dof, 0);
-        assert_eq!((sol.status, re.status), (sketch::Status::WellConstrained, sketch::Status::WellConstrained));
-        eprintln!("steps {} iterations {} | re-solve steps {} iterations {}", sol.steps, sol.iterations, re.steps, re.iterations);
+        assert_eq!(
+            (sol.status, re.status),
+            (sketch::Status::WellConstrained, sketch::Status::WellConstrained)
+        );
+        eprintln!(
+            "steps {} iterations {} | re-solve steps {} iterations {}",
+            sol.steps, sol.iterations, re.steps, re.iterations
+        );
         let (_, t_solve_fast) = time_us(|| sketch::solve(&sk, &fast).expect("chain solves"));
         let (_, t_resolve_fast) = time_us(|| sketch::solve(&changed, &fast).expect("re-solve"));
         println!("{n_cons:>12} {unknowns:>8} {:>8} {t_solve:>14.0} {t_resolve:>16.0} {t_solve_fast:>14.0} {t_resolve_fast:>16.0}", sol.dof);

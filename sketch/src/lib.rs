@@ -16,6 +16,44 @@
 //! The invariant: a solve never returns a mirrored solution silently; it returns
 //! [`SolveError::OrientationChange`] instead. Units are mm and radians.
 //!
+//! # For the model-file layer
+//! - [`Sketch`] deserialises from the model file's TOML as written below (entities tagged by
+//!   `kind`, constraints by `type`; angles in radians: convert degrees at the edge). Errors
+//!   name the entity/constraint id and its index in the list, to map to a file line.
+//! - Re-solve after a parameter change: [`Sketch::with_entities`] with the previous
+//!   [`Solution::entities`], then [`solve`]; [`Sketch::set_dimension`] changes one value.
+//! - `recad sketch --report`: [`SketchReport::new`] per sketch (serde JSON of the
+//!   `{"id","status","dof","diagnostics","entities"}` shape); `--svg`: [`to_svg`].
+//! - Extrude/revolve: [`profile`] gives [`Region`]s of [`ProfileEdge`]s, each a
+//!   `kernel::geom::Curve2` with its range, running in loop direction (outer CCW, holes CW);
+//!   lift them with the sketch plane's frame.
+//!
+//! ```
+//! let s: sketch::Sketch = toml::from_str(r#"
+//! [[entities]]
+//! id = "c1"
+//! kind = "circle"
+//! center = [0.0, 0.0]
+//! radius = 9.0
+//!
+//! [[constraints]]
+//! id = "d1"
+//! type = "diameter"
+//! entity = "c1"
+//! value = 20.0
+//!
+//! [[constraints]]
+//! id = "o"
+//! type = "fix"
+//! point = "c1.center"
+//! at = [0.0, 0.0]
+//! "#).unwrap();
+//! let sol = sketch::solve(&s, &sketch::SolveOptions::default()).unwrap();
+//! assert_eq!(sol.dof, 0);
+//! let p = sketch::profile(&sol.entities, &sketch::ProfileOptions::default()).unwrap();
+//! assert!((p.regions[0].outer.area - std::f64::consts::PI * 100.0).abs() < 1e-9);
+//! ```
+//!
 //! # Example
 //! ```
 //! use sketch::{solve, Sketch, SolveOptions};

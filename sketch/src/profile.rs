@@ -570,7 +570,7 @@ pub fn profile(entities: &[EntitySpec], opts: &ProfileOptions) -> Result<Profile
     let mut oriented: Vec<ProfileLoop> = Vec::with_capacity(n);
     for (k, l) in loops.iter().enumerate() {
         let area = loop_area(entities, l);
-        let want_ccw = depth[k] % 2 == 0;
+        let want_ccw = depth[k].is_multiple_of(2);
         let flip = (area > 0.0) != want_ccw;
         let order: Vec<(usize, bool)> = if flip {
             l.edges.iter().rev().map(|&(i, r)| (i, !r)).collect()
@@ -595,7 +595,7 @@ pub fn profile(entities: &[EntitySpec], opts: &ProfileOptions) -> Result<Profile
         });
     }
     let mut regions: Vec<(usize, Region)> = Vec::new();
-    for k in (0..n).filter(|&k| depth[k] % 2 == 0) {
+    for k in (0..n).filter(|&k| depth[k].is_multiple_of(2)) {
         let holes = (0..n)
             .filter(|&h| depth[h] == depth[k] + 1 && contains(k, h))
             .map(|h| oriented[h].clone())

@@ -440,7 +440,7 @@ impl System {
             let off = sys.params.len();
             let kind = push_params(e, index, &mut sys.params)?;
             let len = sys.params.len() - off;
-            sys.free.extend(std::iter::repeat(!e.external).take(len));
+            sys.free.extend(std::iter::repeat_n(!e.external, len));
             sys.by_id.insert(e.id.clone(), sys.entities.len());
             sys.entities.push(Ent {
                 id: e.id.clone(),
@@ -936,9 +936,82 @@ impl System {
             Kind::Ellipse => &["cx", "cy", "major", "minor", "rotation"],
             Kind::EllipticArc => &["cx", "cy", "major", "minor", "rotation", "t0", "t1"],
             Kind::Bspline(_) => {
-                return format!("{}.p{}.{}", e.id, k / 2, if k % 2 == 0 { "x" } else { "y" });
+                return format!("{}.p{}.{}", e.id, k / 2, if k.is_multiple_of(2) { "x" } else { "y" });
             }
         };
         format!("{}.{}", e.id, names[k])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spec::{ConstraintSpec, EntitySpec};
+
+    fn ent(id: &str, g: Geometry, external: bool) -> EntitySpec {
+        EntitySpec {
+            id: id.into(),
+            construction: false,
+            external,
+            geometry: g,
+        }
+    }
+
+    /// Parameter layout, unknown mask, names, and the arc sweep normalised into (0, 2 pi].
+    #[test]
+    fn layout_masks_and_names() {
+        let sk = Sketch {
+            entities: vec![
+                ent(
+                    "l",
+                    Geometry::Line {
+                        start: [0.0, 0.0],
+                        end: [1.0, 0.0],
+                    },
+                    false,
+                ),
+                ent(
+                    "a",
+                    Geometry::Arc {
+                        center: [0.0, 0.0],
+                        radius: 1.0,
+                        start_angle: 1.0,
+                        end_angle: -1.0,
+                    },
+                    true,
+                ),
+                ent(
+                    "s",
+                    Geometry::Bspline {
+                        points: vec![[0.0, 0.0], [1.0, 1.0], [2.0, 0.0]],
+                    },
+                    false,
+                ),
+            ],
+            constraints: vec![ConstraintSpec {
+                id: "k".into(),
+                driving: true,
+                kind: ConstraintKind::Coincident {
+                    a: "l.end".into(),
+                    b: "a.start".into(),
+                },
+            }],
+        };
+        let sys = System::compile(&sk).unwrap();
+        assert_eq!(sys.params.len(), 4 + 5 + 6);
+        assert_eq!(
+            sys.free.iter().filter(|f| **f).count(),
+            10,
+            "external arc parameters are not unknowns"
+        );
+        assert!(
+            (sys.params[8] - (-1.0 + TAU)).abs() < 1e-15,
+            "end angle moved to start + (2 pi - 2)"
+        );
+        assert_eq!(sys.param_name(6), "a.r");
+        assert_eq!(sys.param_name(12), "s.p1.y");
+        assert_eq!(sys.eqs.len(), 2);
+        // l.end (x2, y2) and the arc's (cx, cy, r, a0): 6 local parameters.
+        assert_eq!(sys.eqs[0].globals.len(), 6);
     }
 }

@@ -185,13 +185,22 @@ fn leaving_the_valid_range_names_the_topology_change() {
     // triangle a = b + c = 17, s = 0.9; beyond it there is no solution, reported with the
     // residual of every unsatisfied constraint.
     let start = run(&triangle_sss(10.0, 8.0, 7.0));
-    let err = sketch::solve(&triangle_sss(10.0, 18.0, 7.0).with_entities(&start.entities), &SolveOptions::default())
-        .unwrap_err();
+    let err = sketch::solve(
+        &triangle_sss(10.0, 18.0, 7.0).with_entities(&start.entities),
+        &SolveOptions::default(),
+    )
+    .unwrap_err();
     match err {
         SolveError::DidNotConverge { reached, residuals, .. } => {
             assert!((reached - 0.9).abs() < 0.01, "reached {reached}");
-            assert!(residuals.iter().any(|r| r.constraint == "a" && r.residual > 1e-3), "{residuals:?}");
-            assert!(residuals.windows(2).all(|w| w[0].residual >= w[1].residual), "largest first");
+            assert!(
+                residuals.iter().any(|r| r.constraint == "a" && r.residual > 1e-3),
+                "{residuals:?}"
+            );
+            assert!(
+                residuals.windows(2).all(|w| w[0].residual >= w[1].residual),
+                "largest first"
+            );
         }
         e => panic!("expected no convergence, got {e:?}"),
     }
@@ -211,14 +220,15 @@ fn triangle_never_flips_to_its_mirror() {
     }
 }
 
-
 /// Driving a triangle's apex through its base with a signed vertical distance would mirror
 /// the closed profile: refused as a winding change, never returned.
 #[test]
 fn a_change_that_would_mirror_a_profile_is_refused() {
     let build = |h: f64| {
         let mut b = B::new();
-        b.line("ab", [0.0, 0.0], [10.0, 0.0]).line("bc", [10.0, 0.0], [4.0, h]).line("ca", [4.0, h], [0.0, 0.0]);
+        b.line("ab", [0.0, 0.0], [10.0, 0.0])
+            .line("bc", [10.0, 0.0], [4.0, h])
+            .line("ca", [4.0, h], [0.0, 0.0]);
         b.coincident("k1", "ab.end", "bc.start")
             .coincident("k2", "bc.end", "ca.start")
             .coincident("k3", "ca.end", "ab.start")
@@ -234,9 +244,16 @@ fn a_change_that_would_mirror_a_profile_is_refused() {
     let ok = run(&build(0.5).with_entities(&start.entities));
     close_pt(pt(&ok, "bc.end"), [4.0, 0.5], "apex");
     match sketch::solve(&build(-5.0).with_entities(&start.entities), &SolveOptions::default()) {
-        Err(SolveError::OrientationChange { item, kind: FlipKind::ProfileWinding, at_fraction }) => {
+        Err(SolveError::OrientationChange {
+            item,
+            kind: FlipKind::ProfileWinding,
+            at_fraction,
+        }) => {
             assert_eq!(item, "ab+bc+ca");
-            assert!((at_fraction - 0.5).abs() < 0.01, "h = 5 - 10 s reaches 0 at s = 0.5, got {at_fraction}");
+            assert!(
+                (at_fraction - 0.5).abs() < 0.01,
+                "h = 5 - 10 s reaches 0 at s = 0.5, got {at_fraction}"
+            );
         }
         r => panic!("expected a winding change, got {r:?}"),
     }
