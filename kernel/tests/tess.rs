@@ -201,6 +201,21 @@ fn every_fixture_mesh_is_within_the_chord_and_angle_tolerances() {
                 f.name,
                 m.min_area
             );
+            // Stored corner normals are unit, outward like the facet, and within the angle
+            // tolerance of it (smooth shading agrees with the flat facets).
+            for (i, ns) in mesh.normals.iter().enumerate() {
+                let facet = mesh.facet_normal(i);
+                for n in ns {
+                    assert!((n.length() - 1.0).abs() < 1e-9, "{}: normal {n}", f.name);
+                    let a = facet.angle_between(*n);
+                    assert!(
+                        a <= opts.angle_tol * (1.0 + 1e-6),
+                        "{}: corner normal {} deg off",
+                        f.name,
+                        a.to_degrees()
+                    );
+                }
+            }
             // The mesher's own estimate is an upper bound of the true distance.
             let est = mesh
                 .faces
