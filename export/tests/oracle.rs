@@ -25,10 +25,10 @@ fn catalogue_round_trips_through_opencascade() {
         let part = Part::new(fx.name, &fx.body);
         let opts = ExportOptions::default();
         let step = dir.path().join(format!("{}.step", fx.name));
-        export::write_step(&[part.clone()], &step, &opts)
+        export::write_step(std::slice::from_ref(&part), &step, &opts)
             .unwrap_or_else(|e| panic!("{}: {e}", fx.name));
         let igs = dir.path().join(format!("{}.igs", fx.name));
-        export::write_iges(&[part.clone()], &igs, &opts)
+        export::write_iges(std::slice::from_ref(&part), &igs, &opts)
             .unwrap_or_else(|e| panic!("{}: {e}", fx.name));
         let faces = dir.path().join(format!("{}_faces.igs", fx.name));
         let fopts = ExportOptions {
