@@ -430,6 +430,70 @@ pub fn bspline_bodies() -> Vec<kernel::fixtures::Fixture> {
             },
         });
     }
+    // A meridian with a cubic B-spline side revolved about the frame's z (partial and full
+    // turns): surfaces of revolution (STEP SURFACE_OF_REVOLUTION, IGES 120).
+    for (name, angle) in [
+        (
+            "revolve_bspline_230deg",
+            kernel::ops::Angle::Partial(230f64.to_radians()),
+        ),
+        ("revolve_bspline_full", kernel::ops::Angle::Full),
+    ] {
+        let g = Frame::from_z_x(
+            DVec3::new(1.0, 2.0, -1.0),
+            DVec3::new(0.1, 0.2, 1.0),
+            DVec3::X,
+        )
+        .expect("frame");
+        let spline = NurbsCurve2 {
+            degree: 3,
+            knots: vec![0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0],
+            ctrl: vec![
+                DVec2::new(6.0, 0.0),
+                DVec2::new(7.0, 2.0),
+                DVec2::new(4.0, 3.0),
+                DVec2::new(3.0, 5.0),
+            ],
+            weights: None,
+        };
+        let plane = Frame {
+            origin: g.origin,
+            x: g.x,
+            y: g.z,
+            z: g.x.cross(g.z),
+        };
+        let profile = Profile {
+            id: "skr".into(),
+            plane,
+            outer: ProfileLoop {
+                segments: vec![
+                    line("skr.l1", DVec2::new(2.0, 0.0), DVec2::new(6.0, 0.0)),
+                    seg("skr.b1", Curve2::Nurbs(spline), 0.0, 1.0),
+                    line("skr.l2", DVec2::new(3.0, 5.0), DVec2::new(2.0, 5.0)),
+                    line("skr.l3", DVec2::new(2.0, 5.0), DVec2::new(2.0, 0.0)),
+                ],
+            },
+            holes: vec![],
+        };
+        let axis = kernel::ops::Axis {
+            origin: g.origin,
+            dir: g.z,
+        };
+        let body = kernel::ops::revolve("revb", &profile, axis, angle, &tol)
+            .expect("revolve a B-spline meridian")
+            .0;
+        let m = kernel::props::mass_properties(&body, &kernel::props::PropsOptions::default())
+            .expect("props");
+        out.push(kernel::fixtures::Fixture {
+            name,
+            body,
+            exact: kernel::fixtures::Exact {
+                volume: m.volume,
+                area: m.area,
+                centroid: m.centroid,
+            },
+        });
+    }
     // A box whose top face lies on B-spline surfaces with the plane's own parametrisation
     // (degree 1 x 2, control points on the plane), once polynomial and once in the rational
     // form with unit weights: NURBS faces, exact volume, unchanged pcurves.
