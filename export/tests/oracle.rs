@@ -2,7 +2,10 @@
 //! 7.9.3 (one Python process for all files): zero reader failures, millimetres, one valid
 //! closed solid without free edges, edge tolerances at most 1e-6, analytic surface and curve
 //! types preserved, and volume, area, centroid and box equal to `kernel::props` within 1e-7
-//! (STEP, IGES solid) or 1e-4 (IGES faces, after sewing at 1e-6).
+//! (STEP, IGES solid) or 1e-4 (IGES faces, after sewing at 1e-6). Where OpenCascade's own
+//! integration cannot reach that (swept and B-spline faces, see `common::GPROP_*`), the
+//! measured GProp limit is the tolerance. Also: a two-part file with colours through XCAF, and
+//! file sizes against OpenCascade's writers.
 
 mod common;
 
@@ -46,7 +49,9 @@ fn catalogue_round_trips_through_opencascade() {
         files.extend([(step, None), (igs, None), (faces, Some(SEW_TOL))]);
     }
     let results = read_back(&files);
+    // RECAD_KEEP=1 keeps the written files for inspection (the path is printed).
     if std::env::var_os("RECAD_KEEP").is_some() {
+        println!("files kept in {:?}", dir.path());
         let _ = dir.keep();
     }
     for (k, fx) in fixtures.iter().enumerate() {
