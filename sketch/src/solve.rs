@@ -159,6 +159,10 @@ fn wrap_pi(a: f64) -> f64 {
     }
 }
 
+/// Magnitude below which a sense quantity (a normalised dot or cross product, or a signed
+/// distance in mm) counts as zero rather than as having changed sign.
+const SENSE_TOL: f64 = 1e-12;
+
 /// Orientation checks between two consecutive accepted states.
 struct Guard {
     loops: Vec<profile::LoopRef>,
@@ -212,13 +216,11 @@ impl Guard {
                 return Some((e.id.clone(), k));
             }
         }
-        for (ci, form, positive, kind) in &sys.senses {
-            let eq = sys.eqs.iter().find(|e| e.constraint == *ci);
-            if let Some(eq) = eq {
-                let m = measure(form, &System::eq_values(eq, next));
-                if (m >= 0.0) != *positive && m.abs() > 1e-12 {
-                    return Some((sys.constraint_ids[*ci].clone(), *kind));
-                }
+        for sense in &sys.senses {
+            let v: Vec<f64> = sense.globals.iter().map(|&g| next[g]).collect();
+            let m = measure(&sense.form, &v);
+            if (m >= 0.0) != sense.positive && m.abs() > SENSE_TOL {
+                return Some((sys.constraint_ids[sense.constraint].clone(), sense.kind));
             }
         }
         if !self.loops.is_empty() {

@@ -54,6 +54,17 @@ pub(crate) struct Equation {
     pub angular: bool,
 }
 
+/// An orientation that must not change sign: `form` measured on the constraint's local
+/// parameters `globals` keeps the sign it had on the initial guess (`positive`).
+#[derive(Clone, Debug)]
+pub(crate) struct Sense {
+    pub constraint: usize,
+    pub globals: Vec<usize>,
+    pub form: Form,
+    pub positive: bool,
+    pub kind: FlipKind,
+}
+
 /// A sketch ready to solve.
 #[derive(Clone, Debug)]
 pub(crate) struct System {
@@ -66,8 +77,8 @@ pub(crate) struct System {
     /// Reference (measured) equations.
     pub refs: Vec<Equation>,
     pub constraint_ids: Vec<String>,
-    /// Orientation checks: (constraint index, form) for parallel and perpendicular senses.
-    pub senses: Vec<(usize, Form, bool, FlipKind)>,
+    /// Orientation checks: parallel/perpendicular senses, tangency sides.
+    pub senses: Vec<Sense>,
 }
 
 fn check_finite(e: &EntitySpec, index: usize, field: &'static str, v: f64) -> Result<(), SketchError> {
@@ -848,8 +859,14 @@ impl System {
                 expected: "at most 16 parameters in one constraint",
             });
         }
-        if let Some((f, positive, kind)) = sense {
-            self.senses.push((index, f, positive, kind));
+        if let Some((form, positive, kind)) = sense {
+            self.senses.push(Sense {
+                constraint: index,
+                globals: globals.clone(),
+                form,
+                positive,
+                kind,
+            });
         }
         // Dimensional targets of reference constraints are measured, never imposed.
         Ok(forms

@@ -54,19 +54,10 @@ fn rectangle_with_four_perpendiculars_is_redundant_consistent() {
             redundant_with,
         } => {
             assert_eq!(constraint, "p4");
-            // The fourth right angle follows from the other three through the closed corners.
-            for must in ["p1", "p2", "p3"] {
-                assert!(
-                    redundant_with.iter().any(|c| c == must),
-                    "{redundant_with:?} lacks {must}"
-                );
-            }
-            for never in ["h", "o", "w", "ht"] {
-                assert!(
-                    !redundant_with.iter().any(|c| c == never),
-                    "{redundant_with:?} has {never}"
-                );
-            }
+            // At a rectangle the four normalised right-angle residuals have gradients that sum
+            // to zero exactly (each direction's two contributions cancel), so the fourth is
+            // minus the sum of the other three: the group is exactly p1, p2, p3.
+            assert_eq!(redundant_with, &vec![s("p1"), s("p2"), s("p3")]);
         }
         _ => unreachable!(),
     }
