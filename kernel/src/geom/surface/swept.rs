@@ -25,12 +25,19 @@ impl Revolution {
         let p = o + rot * (c.p - o);
         let sv = rot * c.d1;
         let svv = rot * c.d2;
-        let su = a.cross(p - o);
+        // `Su = z x (p - o)` built from the meridian point's coordinates across the axis, so
+        // its error is relative to the distance from the axis: near a pole (`Su -> 0`) the
+        // cross product of the full vector leaves an absolute rounding error along the axis
+        // that tilts the normal by up to 1e-8 rad.
+        let l = c.p - o;
+        let (lx, ly) = (l.dot(self.frame.x), l.dot(self.frame.y));
+        let su = rot * (self.frame.y * lx - self.frame.x * ly);
+        let suu = rot * (-(self.frame.x * lx + self.frame.y * ly));
         SurfaceDerivs {
             p,
             du: su,
             dv: sv,
-            duu: a.cross(su),
+            duu: suu,
             duv: a.cross(sv),
             dvv: svv,
         }
@@ -55,7 +62,11 @@ impl Revolution {
         if d > rho {
             let far = f.origin - f.x * rho + f.z * l.z;
             let (v2, d2) = self.curve.closest(far, dom);
-            if d2 < d {
+            // Only when clearly nearer: next to the axis both sides give the same distance to
+            // rounding, and the side `p` is actually on holds the true foot point.
+            let noise =
+                DIST_NOISE_ULPS * (p.abs().max_element() + f.origin.abs().max_element() + d);
+            if d2 < d - noise {
                 return DVec2::new(
                     crate::math::wrap(u + std::f64::consts::PI, 0.0, std::f64::consts::TAU),
                     v2,
@@ -73,6 +84,8 @@ impl Revolution {
     }
 }
 
+/// Rounding noise of a distance, in units of the coordinates' magnitude.
+const DIST_NOISE_ULPS: f64 = 16.0 * f64::EPSILON;
 /// Below this `1 - |cos|` a curve's plane counts as perpendicular to the extrusion direction
 /// (and a line as parallel to it): the closed forms are exact there to rounding.
 const PARALLEL_EPS: f64 = 1e-12;
