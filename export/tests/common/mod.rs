@@ -88,12 +88,11 @@ pub struct Ours {
     pub max: DVec3,
 }
 
-/// `kernel::props` for volume, area and centroid; the box from the edges (`Body::bbox`), which
-/// is exact for bodies whose faces do not bulge beyond their edges.
+/// `kernel::props` for volume, area and centroid; the box from `kernel::bounds::exact_bbox`.
 pub fn ours(body: &Body) -> Ours {
     let m = kernel::props::mass_properties(body, &kernel::props::PropsOptions::default())
         .expect("mass properties");
-    let b = body.bbox();
+    let b = kernel::bounds::exact_bbox(body);
     Ours {
         volume: m.volume,
         area: m.area,
@@ -103,18 +102,16 @@ pub fn ours(body: &Body) -> Ours {
     }
 }
 
-/// Whether every face of the body is bounded by its edges in 3D (no sphere/torus bulge), so
-/// `Body::bbox` is the exact box.
+/// Whether `kernel::bounds::exact_bbox` is tight for the body: no NURBS faces or edges (they
+/// contribute their control hull, measured 1.15 mm loose on the B-spline D profile).
 pub fn edge_box_is_exact(body: &Body) -> bool {
-    body.surfaces.iter().all(|s| {
-        matches!(
-            s,
-            Surface::Plane(_) | Surface::Cylinder(_) | Surface::Cone(_)
-        )
-    }) && body
-        .edges
+    body.surfaces
         .iter()
-        .all(|e| !matches!(e.curve, Some(Curve::Nurbs(_))))
+        .all(|s| !matches!(s, Surface::Nurbs(_)))
+        && body
+            .edges
+            .iter()
+            .all(|e| !matches!(e.curve, Some(Curve::Nurbs(_))))
 }
 
 /// OpenCascade's name of a surface kind.
