@@ -2,7 +2,7 @@
 //! (keep points where the surface bends, thin flat regions) to a chordal-deviation tolerance.
 //!
 //! Adaptive thinning estimates the normal curvature `kappa` at each point by fitting
-//! `h = kappa d^2 / 2` to its neighbours (h: height over the tangent plane, d: distance in it).
+//! `h = h0 + kappa d^2 / 2` to its neighbours (h: height over the tangent plane, d: distance in it).
 //! A chord of length `L` on a curve of curvature `kappa` deviates from it by `kappa L^2 / 8`,
 //! so points may be spaced `L = sqrt(8 tol / kappa)` apart without the polyline through them
 //! leaving the surface by more than `tol`. Points are visited from the most curved down and
@@ -157,21 +157,29 @@ pub struct AdaptiveOptions {
 }
 
 /// Normal curvature estimate at each point from its graph neighbours and a unit normal.
+///
+/// Heights `h` over the tangent plane are regressed on `d^2 / 2` with an intercept, so the
+/// noise of the centre point itself (a common offset of every height) does not read as
+/// curvature; only the bending of the neighbourhood does.
 pub fn curvature(points: &[DVec3], graph: &KnnGraph, normals: &[DVec3]) -> Vec<f64> {
     (0..points.len())
         .into_par_iter()
         .map(|i| {
             let n = normals[i];
-            let (mut num, mut den) = (0.0, 0.0);
-            for &j in graph.neighbors(i) {
+            let k = graph.k() as f64 + 1.0;
+            let (mut sx, mut sy, mut sxx, mut sxy) = (0.0, 0.0, 0.0, 0.0);
+            for j in std::iter::once(i as u32).chain(graph.neighbors(i).iter().copied()) {
                 let v = points[j as usize] - points[i];
                 let h = v.dot(n);
-                let d2 = (v.length_squared() - h * h).max(0.0);
-                num += h * d2;
-                den += d2 * d2;
+                let x = 0.5 * (v.length_squared() - h * h).max(0.0);
+                sx += x;
+                sy += h;
+                sxx += x * x;
+                sxy += x * h;
             }
-            if den > 0.0 {
-                (2.0 * num / den).abs()
+            let var = sxx - sx * sx / k;
+            if var > 0.0 {
+                ((sxy - sx * sy / k) / var).abs()
             } else {
                 0.0
             }
