@@ -61,7 +61,13 @@ pub fn write_body(g: &mut Iges, body: &Body, extras: &FaceExtras) -> Result<Vec<
     let mut solids = Vec::with_capacity(t.solids.len());
     for solid in &t.solids {
         let mut shell_p = Vec::new();
-        // A void shell would need 186's void list; the kernel's solids have one shell so far.
+        // A void shell would need 186's void list (not written yet): refuse rather than drop it.
+        if solid.shells.len() != 1 {
+            return Err(crate::ExportError::UnsupportedGeometry {
+                format: "IGES",
+                what: format!("a solid with {} shells (voids) in 186 mode", solid.shells.len()),
+            });
+        }
         let outer = solid.shells[0];
         let faces = &t.shell(outer).faces;
         shell_p.push(faces.len().to_string());
