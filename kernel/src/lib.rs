@@ -22,6 +22,7 @@ pub mod check;
 pub mod error;
 pub mod fixtures;
 pub mod geom;
+pub mod intersect;
 pub mod math;
 pub mod name;
 pub mod ops;
