@@ -1,0 +1,163 @@
+//! Benchmark of recon's scan stages on the synthetic nozzle scans of
+//! `shared/tools/scan-bench/gen_scan.py` (the same files Open3D's `bench_open3d.py` reads).
+//! Writes JSON `{results: [{step, median_s, times_s, peak_rss_mb, quality}]}` with the step
+//! names Open3D's benchmark uses, so `scripts/bench-scan.sh` can print ratios.
+//!
+//! `cargo run --release -p recad-recon --example bench_scan -- --data DIR --out FILE [--reps 3]`
+
+use glam::{DAffine3, DVec3, DVec4};
+use recon::index::PointIndex;
+use recon::io::read_cloud;
+use recon::knn::KnnGraph;
+use recon::register::symmetry::{pose_error, SymmetryAxis};
+use recon::register::{icp_point_to_plane, IcpOptions};
+use std::path::PathBuf;
+use std::time::Instant;
+
+fn status_kb(key: &str) -> f64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with(key))
+                .and_then(|l| l.split_whitespace().nth(1).and_then(|v| v.parse().ok()))
+        })
+        .unwrap_or(0.0)
+}
+
+fn reset_peak() {
+    // Linux: writing 5 to clear_refs resets the peak resident set size (VmHWM).
+    let _ = std::fs::write("/proc/self/clear_refs", "5");
+}
+
+struct Bench {
+    reps: usize,
+    results: Vec<serde_json::Value>,
+}
+
+impl Bench {
+    fn run<T>(&mut self, name: &str, mut f: impl FnMut() -> T) -> T {
+        let mut times = Vec::new();
+        let mut peak: f64 = 0.0;
+        let mut out = None;
+        for _ in 0..self.reps.max(1) {
+            drop(out.take());
+            reset_peak();
+            let t0 = Instant::now();
+            out = Some(f());
+            times.push(t0.elapsed().as_secs_f64());
+            peak = peak.max(status_kb("VmHWM:") / 1024.0);
+        }
+        let mut s = times.clone();
+        s.sort_by(f64::total_cmp);
+        let med = s[s.len() / 2];
+        eprintln!("[{name}] median {med:.3}s runs {times:.3?} peakRSS {peak:.0}MB");
+        self.results.push(serde_json::json!({"step": name, "median_s": med, "times_s": times, "peak_rss_mb": peak}));
+        out.expect("at least one repetition")
+    }
+    fn quality(&mut self, v: serde_json::Value) {
+        if let Some(last) = self.results.last_mut() {
+            last["quality"] = v;
+        }
+    }
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().collect();
+    let get = |k: &str| {
+        args.iter()
+            .position(|a| a == k)
+            .and_then(|i| args.get(i + 1))
+            .cloned()
+    };
+    let data = PathBuf::from(get("--data").ok_or("--data DIR is required")?);
+    let out = PathBuf::from(get("--out").unwrap_or_else(|| "bench_recon.json".into()));
+    let reps: usize = get("--reps").map(|r| r.parse()).transpose()?.unwrap_or(3);
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(data.join("meta.json"))?)?;
+    let mut b = Bench {
+        reps,
+        results: Vec::new(),
+    };
+
+    let a = b
+        .run("load_ply_binary_1M", || read_cloud(&data.join("scanA.ply")))
+        .map_err(|e| e.to_string())?
+        .cloud;
+    let bcl = read_cloud(&data.join("scanB.ply"))
+        .map_err(|e| e.to_string())?
+        .cloud;
+    if data.join("scanA.xyz").exists() {
+        b.run("load_xyz_ascii_1M", || {
+            read_cloud(&data.join("scanA.xyz"))
+                .map(|l| l.cloud.len())
+                .unwrap_or(0)
+        });
+    }
+    let sor = |c: &recon::PointCloud| {
+        let g = KnnGraph::build(&c.positions, 20).expect("k-NN graph");
+        let m = recon::outliers::statistical(&g, 2.0).expect("SOR");
+        c.select_mask(&m.keep)
+    };
+    let a_sor = b.run("statistical_outlier_removal_1M(k=20,2sd)", || sor(&a));
+    b.quality(serde_json::json!({"n_out": a_sor.len()}));
+    let b_sor = sor(&bcl);
+    let vd = b.run("voxel_downsample_1M(1.0mm)", || {
+        recon::thin::voxel(&a_sor, 1.0).expect("voxel")
+    });
+    b.quality(serde_json::json!({"n_out": vd.len()}));
+    b.run("estimate_normals_knn30_1M", || {
+        let g = KnnGraph::build(&a_sor.positions, 30).expect("graph");
+        recon::normals::estimate(&a_sor.positions, &g)
+            .expect("normals")
+            .normals
+            .len()
+    });
+
+    // ICP B -> A on 1 mm voxel clouds, coarse to fine from identity (gates 10, 5, 2 mm).
+    let a1 = recon::thin::voxel(&a_sor, 1.0)?;
+    let b1 = recon::thin::voxel(&b_sor, 1.0)?;
+    let ga = KnnGraph::build(&a1.positions, 30)?;
+    let mut na = recon::normals::estimate(&a1.positions, &ga)?.normals;
+    recon::normals::orient_consistently(&a1.positions, &ga, &mut na)?;
+    let ia = PointIndex::new(&a1.positions)?;
+    let mut opts = IcpOptions::with_schedule(vec![10.0, 5.0, 2.0]);
+    opts.max_iterations = 30;
+    let tag = format!(
+        "icp_point_to_plane_coarse2fine_from_identity_{}k->{}k",
+        b1.len() / 1000,
+        a1.len() / 1000
+    );
+    let r = b.run(&tag, || {
+        icp_point_to_plane(
+            &b1.positions,
+            &a1.positions,
+            &na,
+            &ia,
+            DAffine3::IDENTITY,
+            &opts,
+        )
+    });
+    let r = r?;
+    let tg: Vec<Vec<f64>> = serde_json::from_value(meta["T_gt"].clone())?;
+    let col = |j: usize| DVec4::new(tg[0][j], tg[1][j], tg[2][j], tg[3][j]);
+    let t_gt = DAffine3::from_mat4(glam::DMat4::from_cols(col(0), col(1), col(2), col(3)));
+    let truth = t_gt.inverse();
+    // The part is a solid of revolution about +Z through the origin (in A's frame).
+    let axis = SymmetryAxis {
+        point: DVec3::ZERO,
+        direction: DVec3::Z,
+        residual: 0.0,
+    };
+    let pe = pose_error(&r.transform, &truth, Some(&axis), DVec3::ZERO);
+    b.quality(
+        serde_json::json!({"rmse": r.rmse, "overlap": r.overlap, "tilt_deg": pe.tilt.to_degrees(),
+        "twist_deg_unobservable": pe.twist.to_degrees(), "axis_point_error_mm": pe.translation}),
+    );
+    let text = serde_json::to_string_pretty(
+        &serde_json::json!({"tool": "recad-recon", "results": b.results}),
+    )?;
+    std::fs::write(&out, text + "\n")?;
+    eprintln!("wrote {}", out.display());
+    Ok(())
+}

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Scan-processing benchmark: recon against Open3D on the same synthetic nozzle scans, in the
+# same run, printed as ratios (Open3D time / recon time; > 1 means recon is faster) with
+# quality numbers and peak memory beside them. Not a test: nothing here asserts a time.
+#   scripts/bench-scan.sh [--n 1000000] [--reps 3]
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+tools="$here/../shared/tools/scan-bench"
+n=1000000; reps=3
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --n) n=$2; shift 2;;
+    --reps) reps=$2; shift 2;;
+    *) echo "usage: $0 [--n N] [--reps R]" >&2; exit 2;;
+  esac
+done
+py=$("$here/scripts/setup-oracle.sh" | tail -n 1)
+work="${RECAD_BENCH_DIR:-$here/target/scan-bench}"
+data="$work/data-$n"; out="$work/results"
+mkdir -p "$data" "$out"
+[ -f "$data/meta.json" ] || "$py" "$tools/gen_scan.py" --out "$data" --n "$n" >&2
+"$py" "$tools/bench_open3d.py" --data "$data" --out "$out/open3d" --reps "$reps" --reg-only --skip-selfint >&2
+cargo run --release -q -p recad-recon --example bench_scan -- --data "$data" --out "$out/recon.json" --reps "$reps"
+"$py" - "$out/open3d/bench_open3d.json" "$out/recon.json" <<'PY'
+import json, sys
+o3d = {r['step']: r for r in json.load(open(sys.argv[1]))['results']}
+ours = json.load(open(sys.argv[2]))['results']
+print(f"{'step':58s} {'open3d s':>9s} {'recon s':>9s} {'ratio':>6s} {'o3d MB':>7s} {'recon MB':>8s}  quality (recon | open3d)")
+for r in ours:
+    o = o3d.get(r['step'])
+    if o is None:  # ICP step names carry point counts that can differ by voxel rounding
+        o = next((v for k, v in o3d.items() if k.split('_')[:6] == r['step'].split('_')[:6]), None)
+    ot = o['median_s'] if o else float('nan')
+    print(f"{r['step']:58s} {ot:9.3f} {r['median_s']:9.3f} {ot / r['median_s']:6.2f} "
+          f"{(o or {}).get('peak_rss_mb', float('nan')):7.0f} {r['peak_rss_mb']:8.0f}  "
+          f"{r.get('quality', '')} | {(o or {}).get('quality', '')}")
+PY
