@@ -2,8 +2,6 @@
 //! not through the apex cut conics (ellipse, parabola, hyperbola) and are left to a later
 //! stage (`NotAnalytic`).
 
-use glam::DVec3;
-
 use super::{parallel, SurfaceIntersection};
 use crate::geom::Plane;
 use crate::geom::{Circle, Cone, Curve, Line};
@@ -64,9 +62,9 @@ pub(crate) fn intersect(p: &Plane, c: &Cone, tol: &Tolerance) -> SurfaceIntersec
     SurfaceIntersection::Curves(vec![ray(phi + w), ray(phi - w)])
 }
 
-/// Unused helper kept private: the generatrix direction at `u` (for tests).
+/// The generatrix direction at `u` (test support).
 #[cfg(test)]
-fn generatrix(c: &Cone, u: f64) -> DVec3 {
+fn generatrix(c: &Cone, u: f64) -> glam::DVec3 {
     let (sa, ca) = c.half_angle.sin_cos();
     (c.frame.x * u.cos() + c.frame.y * u.sin()) * sa + c.frame.z * ca
 }
@@ -76,6 +74,7 @@ mod tests {
     use super::*;
     use crate::geom::Surface;
     use crate::intersect::max_off;
+    use glam::DVec3;
     use std::f64::consts::{FRAC_PI_4, TAU};
 
     fn cone() -> Cone {
