@@ -567,3 +567,80 @@ fn unhandled_pairs_and_bad_input() {
     });
     assert!(intersect_surfaces(&nan_sphere, &p, &tol).is_err());
 }
+
+/// Sign changes of `f(s) = |A + s g - C| - R` on a fine grid of `s` in `[0, 100]`: the number
+/// of circles where a sphere centred on a cone's axis crosses it (independent of the solver).
+fn crossings(apex: DVec3, g: DVec3, c: DVec3, r: f64) -> usize {
+    const STEPS: usize = 100_000;
+    let f = |s: f64| (apex + g * s - c).length() - r;
+    (0..STEPS)
+        .filter(|&i| (f(i as f64 * 1e-3) > 0.0) != (f((i + 1) as f64 * 1e-3) > 0.0))
+        .count()
+}
+
+#[test]
+fn coaxial_cone_with_cylinder_and_sphere() {
+    let mut rng = Rng(0x5555_AAAA_1234_4321);
+    let mut worst: f64 = 0.0;
+    let mut worst_size: f64 = 0.0;
+    let mut counts = [0usize; 3];
+    for _ in 0..N {
+        let m = rng.motion();
+        let a = rng.range(0.1, 1.4);
+        let r0 = rng.range(0.0, 5.0);
+        let k = Surface::Cone(Cone {
+            frame: Frame::from_z(DVec3::new(0.0, 0.0, 2.0), DVec3::Z).unwrap(),
+            radius: r0,
+            half_angle: a,
+        });
+        let apex = DVec3::new(0.0, 0.0, 2.0 - r0 / a.tan());
+        // Coaxial cylinder of radius r: one circle of radius r, r / tan a above the apex.
+        let r = rng.range(0.5, 20.0);
+        let (res, ..) = run(
+            &cylinder(DVec3::new(0.0, 0.0, -3.0), -DVec3::Z, r),
+            &k,
+            &m,
+            false,
+            &mut worst,
+        );
+        let Curve::Circle(c) = &curves(&res)[0] else {
+            panic!("{res:?}")
+        };
+        let h = (c.frame.origin - m.transform_point3(apex)).length();
+        worst_size = worst_size
+            .max((c.radius - r).abs())
+            .max((h - r / a.tan()).abs());
+        // Sphere centred on the axis: as many circles as the generatrix crosses the sphere.
+        let centre = apex + DVec3::Z * rng.range(-10.0, 10.0);
+        let big = rng.range(0.5, 15.0);
+        if ((apex - centre).length() - big).abs() < 0.01
+            || ((apex - centre).z.abs() * a.sin() - big).abs() < 0.01
+        {
+            continue; // too near the apex or tangency to count crossings on a grid
+        }
+        let (res, ..) = run(&sphere(centre, big), &k, &m, false, &mut worst);
+        let g = DVec3::new(a.sin(), 0.0, a.cos());
+        let want = crossings(apex, g, centre, big);
+        let got = match &res {
+            SurfaceIntersection::Empty => 0,
+            SurfaceIntersection::Curves(cs) => {
+                for c in cs {
+                    let Curve::Circle(c) = c else { panic!() };
+                    // Pythagoras about the sphere centre.
+                    let q = c.frame.origin.distance(m.transform_point3(centre));
+                    worst_size = worst_size.max((c.radius.hypot(q) - big).abs());
+                }
+                cs.len()
+            }
+            other => panic!("{other:?}"),
+        };
+        assert_eq!(got, want, "{res:?}");
+        counts[got] += 1;
+    }
+    println!("cone pairs worst distance {worst:e} mm, worst size {worst_size:e} mm, sphere circle counts {counts:?}");
+    assert!(worst_size <= SIZE);
+    assert!(
+        counts.iter().all(|&n| n > 0),
+        "every count exercised: {counts:?}"
+    );
+}

@@ -1,9 +1,9 @@
 //! Coaxial quadrics: surfaces of revolution about one axis meet in circles about that axis
-//! (or coincide, or miss). Handled: cylinder/cylinder and sphere/cylinder with the sphere's
-//! centre on the axis.
+//! (or coincide, or miss). Handled: cylinder/cylinder, sphere/cylinder and sphere/cone with
+//! the sphere's centre on the axis, and cylinder/cone with the apex on the cylinder's axis.
 
 use super::{Sense, SurfaceIntersection};
-use crate::geom::{Circle, Curve, Cylinder, Sphere};
+use crate::geom::{Circle, Cone, Curve, Cylinder, Sphere};
 use crate::math::Frame;
 use crate::Tolerance;
 
@@ -50,6 +50,73 @@ pub(crate) fn sphere_cylinder(s: &Sphere, c: &Cylinder, tol: &Tolerance) -> Surf
     SurfaceIntersection::Curves(vec![circle(-h), circle(h)])
 }
 
+/// A cone coaxial with a cylinder of radius `r` meets it in one circle, `r / tan a` above the
+/// apex along the cone's axis (the surfaces cross at the angle `a`, never tangentially).
+pub(crate) fn cylinder_cone(c: &Cylinder, k: &Cone) -> SurfaceIntersection {
+    let h = c.radius / k.half_angle.tan();
+    let frame = Frame {
+        origin: k.apex() + k.frame.z * h,
+        ..k.frame
+    };
+    SurfaceIntersection::Curves(vec![Curve::Circle(Circle {
+        frame,
+        radius: c.radius,
+    })])
+}
+
+/// A sphere (radius `R`, centre `C = A - w z` on the cone's axis, `A` the apex) meets the
+/// generatrix `A + s g` (`s >= 0`, `g . z = cos a`) where `s^2 + 2 w cos a s + w^2 - R^2 = 0`;
+/// each root `s > 0` is a circle of radius `s sin a` at `s cos a` above the apex. The sphere
+/// is tangent to the cone when its distance to the generatrix line, `|w| sin a`, equals `R`
+/// (within `tol.linear`). A root at the apex itself (the sphere through the apex) is left to
+/// marching (`NotAnalytic`): the contact there is a point on a non-smooth surface.
+pub(crate) fn sphere_cone(s: &Sphere, k: &Cone, tol: &Tolerance) -> SurfaceIntersection {
+    let (sa, ca) = k.half_angle.sin_cos();
+    let apex = k.apex();
+    let z = k.frame.z;
+    let w = (apex - s.frame.origin).dot(z);
+    let big = s.radius;
+    let circle = |t: f64| {
+        let frame = Frame {
+            origin: apex + z * (t * ca),
+            ..k.frame
+        };
+        Curve::Circle(Circle {
+            frame,
+            radius: t * sa,
+        })
+    };
+    let gap = w.abs() * sa - big;
+    if gap > tol.linear {
+        return SurfaceIntersection::Empty;
+    }
+    if gap.abs() <= tol.linear {
+        let t = -w * ca;
+        return if t > tol.linear {
+            SurfaceIntersection::Tangent(vec![circle(t)])
+        } else if t < -tol.linear {
+            SurfaceIntersection::Empty
+        } else {
+            SurfaceIntersection::NotAnalytic
+        };
+    }
+    let root = (big * big - w * w * sa * sa).max(0.0).sqrt();
+    let mut out = Vec::new();
+    for t in [-w * ca - root, -w * ca + root] {
+        if t.abs() <= tol.linear {
+            return SurfaceIntersection::NotAnalytic;
+        }
+        if t > 0.0 {
+            out.push(circle(t));
+        }
+    }
+    if out.is_empty() {
+        SurfaceIntersection::Empty
+    } else {
+        SurfaceIntersection::Curves(out)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -93,6 +160,50 @@ mod tests {
         );
         let wide = Cylinder { radius: 5.1, ..c };
         assert_eq!(sphere_cylinder(&s, &wide, &tol), SurfaceIntersection::Empty);
+    }
+
+    #[test]
+    fn cone_with_coaxial_cylinder_and_centred_sphere() {
+        let tol = Tolerance::default();
+        // 45 degrees, apex at the origin.
+        let k = Cone {
+            frame: Frame::WORLD,
+            radius: 0.0,
+            half_angle: std::f64::consts::FRAC_PI_4,
+        };
+        let c = Cylinder {
+            frame: Frame::from_z(DVec3::new(0.0, 0.0, -9.0), DVec3::Z).unwrap(),
+            radius: 2.0,
+        };
+        let SurfaceIntersection::Curves(cs) = cylinder_cone(&c, &k) else {
+            panic!()
+        };
+        let Curve::Circle(ci) = cs[0] else { panic!() };
+        assert!((ci.frame.origin.z - 2.0).abs() < 1e-14 && (ci.radius - 2.0).abs() < 1e-15);
+        // Sphere of radius 5 centred on the axis at z = 1: on the cone rho = z, so
+        // z^2 + (z - 1)^2 = 25, z^2 - z - 12 = 0: z = 4, rho = 4 (z = -3 is the other nappe).
+        let s = Sphere {
+            frame: Frame::from_z(DVec3::new(0.0, 0.0, 1.0), DVec3::Z).unwrap(),
+            radius: 5.0,
+        };
+        let SurfaceIntersection::Curves(cs) = sphere_cone(&s, &k, &tol) else {
+            panic!()
+        };
+        assert_eq!(cs.len(), 1);
+        let Curve::Circle(ci) = cs[0] else { panic!() };
+        assert!((ci.frame.origin.z - 4.0).abs() < 1e-14 && (ci.radius - 4.0).abs() < 1e-14);
+        let off = max_off(&Surface::Sphere(s), &Surface::Cone(k), &cs[0], 0.0, TAU);
+        assert!(off <= 1e-12, "{off}");
+        // Sphere at z = 10 of radius 10 sin 45: tangent along the circle at s = 10 cos 45.
+        let t = Sphere {
+            frame: Frame::from_z(DVec3::new(0.0, 0.0, 10.0), DVec3::Z).unwrap(),
+            radius: 10.0 * std::f64::consts::FRAC_1_SQRT_2,
+        };
+        assert!(
+            matches!(sphere_cone(&t, &k, &tol), SurfaceIntersection::Tangent(v) if v.len() == 1)
+        );
+        let small = Sphere { radius: 7.0, ..t };
+        assert_eq!(sphere_cone(&small, &k, &tol), SurfaceIntersection::Empty);
     }
 
     #[test]

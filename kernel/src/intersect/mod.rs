@@ -64,8 +64,8 @@ pub enum SurfaceIntersection {
 }
 
 /// The intersection of two surfaces, exact for the analytic pairs handled here (plane with
-/// plane, cylinder, sphere and cone; sphere with sphere; coaxial quadrics; parallel
-/// cylinders), [`SurfaceIntersection::NotAnalytic`] for the others. The order of `a` and `b`
+/// plane, cylinder, sphere and cone; sphere with sphere; coaxial cylinders, spheres and
+/// cones; parallel cylinders), [`SurfaceIntersection::NotAnalytic`] for the others. The order of `a` and `b`
 /// does not change the result. Errors on non-finite or out-of-range input.
 pub fn intersect_surfaces(
     a: &Surface,
@@ -100,6 +100,20 @@ pub fn intersect_surfaces(
         (S::Sphere(s), S::Cylinder(c)) | (S::Cylinder(c), S::Sphere(s)) => {
             if on_axis(s.frame.origin, &c.frame, tol) {
                 Ok(coaxial::sphere_cylinder(s, c, tol))
+            } else {
+                Ok(SurfaceIntersection::NotAnalytic)
+            }
+        }
+        (S::Cylinder(c), S::Cone(k)) | (S::Cone(k), S::Cylinder(c)) => {
+            if parallel(c.frame.z, k.frame.z, tol) && on_axis(k.frame.origin, &c.frame, tol) {
+                Ok(coaxial::cylinder_cone(c, k))
+            } else {
+                Ok(SurfaceIntersection::NotAnalytic)
+            }
+        }
+        (S::Sphere(s), S::Cone(k)) | (S::Cone(k), S::Sphere(s)) => {
+            if on_axis(s.frame.origin, &k.frame, tol) {
+                Ok(coaxial::sphere_cone(s, k, tol))
             } else {
                 Ok(SurfaceIntersection::NotAnalytic)
             }
