@@ -24,7 +24,15 @@ fn seg_json(plane: &kernel::math::Frame, s: &kernel::ops::ProfileSegment) -> Val
         Curve2::Circle { center, radius, .. } if (s.range.len() - std::f64::consts::TAU).abs() < 1e-12 => {
             json!({"kind": "circle", "center": w(*center), "normal": plane.z.to_array(), "radius": radius})
         }
-        Curve2::Nurbs(_) | Curve2::Ellipse { .. } => {
+        // The exact B-spline (poles, knots, weights), so both kernels see the same curve.
+        Curve2::Nurbs(n) => json!({
+            "kind": "nurbs",
+            "degree": n.degree,
+            "knots": n.knots,
+            "poles": n.ctrl.iter().map(|&p| w(p)).collect::<Vec<_>>(),
+            "weights": n.weights,
+        }),
+        Curve2::Ellipse { .. } => {
             let pts: Vec<[f64; 3]> = (0..=24).map(|k| w(s.curve.point(s.range.lerp(k as f64 / 24.0)))).collect();
             json!({"kind": "bspline", "points": pts})
         }

@@ -48,6 +48,33 @@ def edge(seg):
         it = GeomAPI_Interpolate(pts, False, 1e-9)
         it.Perform()
         return BRepBuilderAPI_MakeEdge(it.Curve()).Edge()
+    if k == "nurbs":
+        from OCP.Geom import Geom_BSplineCurve
+        from OCP.TColgp import TColgp_Array1OfPnt
+        from OCP.TColStd import TColStd_Array1OfInteger, TColStd_Array1OfReal
+        knots, mults = [], []
+        for t in seg["knots"]:
+            if knots and abs(t - knots[-1]) < 1e-15:
+                mults[-1] += 1
+            else:
+                knots.append(t)
+                mults.append(1)
+        poles = TColgp_Array1OfPnt(1, len(seg["poles"]))
+        for i, p in enumerate(seg["poles"]):
+            poles.SetValue(i + 1, pnt(p))
+        kn = TColStd_Array1OfReal(1, len(knots))
+        mu = TColStd_Array1OfInteger(1, len(mults))
+        for i, (t, m) in enumerate(zip(knots, mults)):
+            kn.SetValue(i + 1, t)
+            mu.SetValue(i + 1, m)
+        if seg.get("weights"):
+            w = TColStd_Array1OfReal(1, len(seg["weights"]))
+            for i, x in enumerate(seg["weights"]):
+                w.SetValue(i + 1, x)
+            c = Geom_BSplineCurve(poles, w, kn, mu, seg["degree"])
+        else:
+            c = Geom_BSplineCurve(poles, kn, mu, seg["degree"])
+        return BRepBuilderAPI_MakeEdge(c).Edge()
     raise ValueError(k)
 
 
