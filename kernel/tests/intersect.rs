@@ -17,6 +17,9 @@ use kernel::{KernelError, Tolerance};
 const ON: f64 = 1e-9;
 /// Required agreement of radii and semi-axes with their closed forms (mm).
 const SIZE: f64 = 1e-9;
+/// Required relative agreement of cone-section semi-axes with their closed form: the semi-axes
+/// grow like 1 / D as the plane approaches a generatrix, so absolute mm would not be fair.
+const ELLIPSE_REL: f64 = 1e-10;
 /// Random cases per configuration.
 const N: usize = 200;
 
@@ -302,8 +305,10 @@ fn plane_sphere_circle_point_empty() {
 }
 
 #[test]
-fn plane_cone_rays_and_circles() {
+fn plane_cone_rays_circles_and_ellipses() {
     let mut rng = Rng(0x1234_5678_9ABC_DEF1);
+    let mut ellipses = 0;
+    let mut worst_rel: f64 = 0.0;
     let mut worst: f64 = 0.0;
     let mut worst_size: f64 = 0.0;
     for _ in 0..N {
@@ -346,26 +351,44 @@ fn plane_cone_rays_and_circles() {
             panic!("{res:?}")
         };
         worst_size = worst_size.max((c.radius - h * a.tan()).abs());
-        // Below the apex: nothing. An oblique plane off the apex: left to marching.
-        let (res, ..) = run(
-            &plane(DVec3::new(0.0, 0.0, apex_z - h), DVec3::Z),
-            &k,
-            &m,
-            false,
-            &mut worst,
-        );
+        // Below the apex: nothing.
+        let below = plane(DVec3::new(0.0, 0.0, apex_z - h), DVec3::Z);
+        let (res, ..) = run(&below, &k, &m, false, &mut worst);
         assert_eq!(res, SurfaceIntersection::Empty);
-        let (res, ..) = run(
-            &plane(DVec3::new(0.0, 0.0, apex_z + h), DVec3::new(0.3, 0.0, 1.0)),
-            &k,
-            &m,
-            false,
-            &mut worst,
-        );
-        assert_eq!(res, SurfaceIntersection::NotAnalytic);
+        // Tilted by b from the axis, crossing it h above the apex: an ellipse when
+        // b < pi/2 - a, with (derived in the meridian plane, D = cos^2 b - sin^2 a)
+        // major = h sin a cos a cos b / D and minor = h sin a cos b / sqrt(D); a parabola or
+        // hyperbola (not analytic here) beyond.
+        let b = rng.range(0.01, FRAC_PI_2 - 0.01);
+        let n = DVec3::new(b.sin() * phi.cos(), b.sin() * phi.sin(), b.cos());
+        let tilted = plane(DVec3::new(0.0, 0.0, apex_z + h), n);
+        let (res, ..) = run(&tilted, &k, &m, false, &mut worst);
+        if b < FRAC_PI_2 - a - 0.01 {
+            let Curve::Ellipse(e) = &curves(&res)[0] else {
+                panic!("{res:?}")
+            };
+            let dd = b.cos().powi(2) - a.sin().powi(2);
+            let major = h * a.sin() * a.cos() * b.cos() / dd;
+            let minor = h * a.sin() * b.cos() / dd.sqrt();
+            worst_rel = worst_rel
+                .max((e.major - major).abs() / major)
+                .max((e.minor - minor).abs() / minor);
+            ellipses += 1;
+            // The same plane moved below the apex cuts only the other nappe.
+            let low = plane(DVec3::new(0.0, 0.0, apex_z - h), n);
+            let (res, ..) = run(&low, &k, &m, false, &mut worst);
+            assert_eq!(res, SurfaceIntersection::Empty);
+        } else if b > FRAC_PI_2 - a + 0.01 {
+            assert_eq!(res, SurfaceIntersection::NotAnalytic);
+        }
     }
-    println!("plane/cone worst distance {worst:e} mm, worst size error {worst_size:e}");
+    println!(
+        "plane/cone worst distance {worst:e} mm, worst size error {worst_size:e} mm, \
+         worst relative semi-axis error {worst_rel:e} over {ellipses} ellipses"
+    );
     assert!(worst_size <= SIZE);
+    assert!(worst_rel <= ELLIPSE_REL);
+    assert!(ellipses > N / 10, "{ellipses}");
 }
 
 #[test]

@@ -63,10 +63,11 @@ pub enum SurfaceIntersection {
     NotAnalytic,
 }
 
-/// The intersection of two surfaces, exact for the analytic pairs handled here (plane with
-/// plane, cylinder, sphere and cone; sphere with sphere; coaxial cylinders, spheres and
-/// cones; parallel cylinders), [`SurfaceIntersection::NotAnalytic`] for the others. The order of `a` and `b`
-/// does not change the result. Errors on non-finite or out-of-range input.
+/// The intersection of two surfaces, exact for the analytic pairs handled here: plane with
+/// plane, cylinder, sphere and cone (circles, rays through the apex, ellipses); sphere with
+/// sphere; coaxial cylinders, spheres and cones; parallel cylinders.
+/// [`SurfaceIntersection::NotAnalytic`] for the others. The order of `a` and `b` does not
+/// change the result. Errors on non-finite or out-of-range input.
 pub fn intersect_surfaces(
     a: &Surface,
     b: &Surface,

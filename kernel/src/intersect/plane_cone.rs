@@ -1,10 +1,10 @@
-//! Plane/cone: the cases whose section is a circle or lines through the apex. Oblique planes
-//! not through the apex cut conics (ellipse, parabola, hyperbola) and are left to a later
-//! stage (`NotAnalytic`).
+//! Plane/cone: circles (plane across the axis), rays through the apex, and ellipses (a plane
+//! no generatrix parallels). Parabolas and hyperbolas have no exact curve kind yet and are
+//! left to a later stage (`NotAnalytic`).
 
 use super::{parallel, SurfaceIntersection};
 use crate::geom::Plane;
-use crate::geom::{Circle, Cone, Curve, Line};
+use crate::geom::{Circle, Cone, Curve, Ellipse, Line};
 use crate::math::Frame;
 use crate::Tolerance;
 
@@ -14,7 +14,9 @@ use crate::Tolerance;
 /// - plane through the apex: the generatrices `g(u) = sin a (cos u x + sin u y) + cos a z`
 ///   with `n . g(u) = 0`, as rays from the apex (`Line` with origin `A`, valid for `t >= 0`):
 ///   two rays, one tangent ray, or only the apex;
-/// - anything else: `NotAnalytic`.
+/// - a plane off the apex that no generatrix parallels: an ellipse (or nothing when it cuts
+///   only the other nappe), see [`oblique_ellipse`];
+/// - anything else (parabolas, hyperbolas): `NotAnalytic`.
 pub(crate) fn intersect(p: &Plane, c: &Cone, tol: &Tolerance) -> SurfaceIntersection {
     let n = p.frame.z;
     let f = &c.frame;
@@ -37,14 +39,19 @@ pub(crate) fn intersect(p: &Plane, c: &Cone, tol: &Tolerance) -> SurfaceIntersec
             radius: h * sa / ca,
         })]);
     }
-    if (apex - p.frame.origin).dot(n).abs() > tol.linear {
-        return SurfaceIntersection::NotAnalytic;
-    }
-    // n . g(u) = rho sa cos(u - phi) + nz ca with (rho, phi) the polar form of n's x, y parts.
+    // n . g(u) = rho sa cos(u - phi) + nz ca with (rho, phi) the polar form of n's x, y parts;
+    // |k| > 1 means no generatrix is parallel to the plane.
     let (nx, ny, nz) = (n.dot(f.x), n.dot(f.y), n.dot(f.z));
     let rho = nx.hypot(ny);
     let phi = ny.atan2(nx);
     let k = -nz * ca / (rho * sa);
+    if (apex - p.frame.origin).dot(n).abs() > tol.linear {
+        if k.abs() - 1.0 > tol.angular {
+            return oblique_ellipse(p, c, (nx * f.x + ny * f.y) / rho);
+        }
+        // Parabola or hyperbola: no exact curve kind for them yet.
+        return SurfaceIntersection::NotAnalytic;
+    }
     let ray = |u: f64| {
         let dir = (f.x * u.cos() + f.y * u.sin()) * sa + f.z * ca;
         Curve::Line(Line {
@@ -60,6 +67,61 @@ pub(crate) fn intersect(p: &Plane, c: &Cone, tol: &Tolerance) -> SurfaceIntersec
     }
     let w = k.acos();
     SurfaceIntersection::Curves(vec![ray(phi + w), ray(phi - w)])
+}
+
+/// The ellipse cut by a plane that meets every generatrix line (no generatrix parallel to it).
+/// In the meridian plane spanned by the axis `z` and `e1` (the direction of the plane normal's
+/// part across the axis), the generatrices `g± = ±sin a e1 + cos a z` meet the plane at
+/// `P± = A + t± g±` with `t± = (o - A).n / g±.n`: the ends of the major axis. Both `t±` have
+/// the sign of the plane's height above the apex; negative means the other nappe (empty).
+/// The minor semi-axis `b` follows from the centre `Q`: at its height `hq` above the apex the
+/// cone has radius `hq tan a`, and `Q` is `dq` from the axis in the meridian plane, so
+/// `b = sqrt((hq tan a)^2 - dq^2)`. The frame is `x` along the major axis, `z` the plane normal.
+fn oblique_ellipse(p: &Plane, c: &Cone, e1: glam::DVec3) -> SurfaceIntersection {
+    let (n, z, apex) = (p.frame.z, c.frame.z, c.apex());
+    let (sa, ca) = c.half_angle.sin_cos();
+    let lift = (p.frame.origin - apex).dot(n);
+    let gp = e1 * sa + z * ca;
+    let gm = -e1 * sa + z * ca;
+    let (tp, tm) = (lift / gp.dot(n), lift / gm.dot(n));
+    if tp <= 0.0 || tm <= 0.0 {
+        return SurfaceIntersection::Empty;
+    }
+    let (pp, pm) = (apex + gp * tp, apex + gm * tm);
+    let centre = (pp + pm) * 0.5;
+    let major = pp.distance(pm) * 0.5;
+    let x = (pp - pm) / (2.0 * major);
+    let hq = (centre - apex).dot(z);
+    let dq = ((centre - apex) - z * hq).length();
+    let cone_r = hq * sa / ca;
+    let minor = (cone_r * cone_r - dq * dq).max(0.0).sqrt();
+    let frame = Frame {
+        origin: centre,
+        x,
+        y: n.cross(x),
+        z: n,
+    };
+    let (major, minor, frame) = if major >= minor {
+        (major, minor, frame)
+    } else {
+        // Cannot happen for a real section (the major axis lies in the meridian), but keep
+        // the Ellipse invariant `major >= minor` if rounding ever says otherwise.
+        (
+            minor,
+            major,
+            Frame {
+                origin: centre,
+                x: frame.y,
+                y: -frame.x,
+                z: n,
+            },
+        )
+    };
+    SurfaceIntersection::Curves(vec![Curve::Ellipse(Ellipse {
+        frame,
+        major,
+        minor,
+    })])
 }
 
 /// The generatrix direction at `u` (test support).
@@ -157,5 +219,28 @@ mod tests {
             intersect(&flat, &cone(), &tol),
             SurfaceIntersection::Points(vec![cone().apex()])
         );
+    }
+
+    #[test]
+    fn tilted_plane_cuts_the_meridian_closed_form_ellipse() {
+        // 45 degree cone, plane tilted 30 degrees crossing the axis 1 above the apex:
+        // D = cos^2 30 - sin^2 45 = 1/4, major = sin 45 cos 45 cos 30 / D = sqrt 3,
+        // minor = sin 45 cos 30 / sqrt D = sqrt(3/2).
+        let tol = Tolerance::default();
+        let k = cone();
+        let b = std::f64::consts::FRAC_PI_6;
+        let p = Plane {
+            frame: Frame::from_z(k.apex() + DVec3::Z, DVec3::new(b.sin(), 0.0, b.cos())).unwrap(),
+        };
+        let SurfaceIntersection::Curves(cs) = intersect(&p, &k, &tol) else {
+            panic!()
+        };
+        let Curve::Ellipse(e) = cs[0] else {
+            panic!("{cs:?}")
+        };
+        assert!((e.major - 3f64.sqrt()).abs() < 1e-14, "{}", e.major);
+        assert!((e.minor - 1.5f64.sqrt()).abs() < 1e-14, "{}", e.minor);
+        let off = max_off(&Surface::Plane(p), &Surface::Cone(k), &cs[0], 0.0, TAU);
+        assert!(off <= 1e-12, "{off}");
     }
 }
