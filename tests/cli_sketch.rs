@@ -714,10 +714,9 @@ fn the_bad_input_model_is_itself_well_constrained() {
     );
 }
 
-/// The line the CLI names for a sketch whose constraints are invalid: today the sketch's
-/// `[[sketch]]` table (see the report: the constraint's own line would be better).
-fn sketch_line(text: &str) -> usize {
-    line_of(text, "[[sketch]]")
+/// The line the CLI names for an invalid constraint: the constraint's own line.
+fn constraint_line(text: &str) -> usize {
+    line_of(text, r#"id = "bad""#)
 }
 
 #[test]
@@ -726,7 +725,7 @@ fn unknown_entity_is_rejected_with_file_and_line() {
         r#"{ id = "bad", type = "radius", entity = "nope", value = 2 },"#,
         &["bad", "nope", "unknown entity"],
     );
-    assert_eq!(line, sketch_line(&text));
+    assert_eq!(line, constraint_line(&text));
 }
 
 #[test]
@@ -739,7 +738,7 @@ fn radius_of_a_line_is_rejected_with_file_and_line() {
         err.contains("circle or an arc"),
         "says what was expected: {err}"
     );
-    assert_eq!(line, sketch_line(&text));
+    assert_eq!(line, constraint_line(&text));
 }
 
 #[test]
@@ -749,7 +748,7 @@ fn nan_radius_value_is_rejected_with_file_and_line() {
         &["bad", "NaN"],
     );
     assert!(err.contains("finite"), "{err}");
-    assert_eq!(line, sketch_line(&text));
+    assert_eq!(line, constraint_line(&text));
 }
 
 #[test]
@@ -760,7 +759,7 @@ fn negative_radius_value_is_rejected_with_file_and_line() {
         &["bad", "-37"],
     );
     assert!(err.contains("positive"), "{err}");
-    assert_eq!(line, sketch_line(&text));
+    assert_eq!(line, constraint_line(&text));
 }
 
 #[test]
@@ -774,7 +773,7 @@ fn negative_entity_radius_is_rejected_with_file_and_line() {
     let err = stderr(&out);
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(
-        err.contains(&format!("error: {model}:{}:", sketch_line(&text))),
+        err.contains(&format!("error: {model}:{}:", line_of(&text, r#"id = "c1""#))),
         "{err}"
     );
     assert!(err.contains("c1") && err.contains("-3"), "{err}");

@@ -142,17 +142,8 @@ fn run_feature(model: &Model, spec: &FeatureSpec, params: &Params, tol: &Toleran
         .find(|s| s.get_ref().id == spec.sketch())
         .ok_or((fspan, ModelErrorKind::UnknownName { what: "sketch", name: spec.sketch().to_string() }))?;
     let sk_spec = sk.get_ref();
-    let evaluated = sketch_geom::evaluate_sketch(sk_spec, params).map_err(|(part, k)| {
-        let off = match part {
-            sketch_geom::SketchPart::Entity(id) => {
-                sk_spec.entities.iter().find(|e| e.get_ref().id() == id).map(|e| e.span().start)
-            }
-            sketch_geom::SketchPart::Constraint(i) => sk_spec.constraints.get(i).map(|c| c.span().start),
-            sketch_geom::SketchPart::Whole => None,
-        }
-        .unwrap_or(sk.span().start);
-        (off, k)
-    })?;
+    let evaluated =
+        sketch_geom::evaluate_sketch(sk_spec, params).map_err(|(part, k)| (sketch_geom::part_offset(sk, &part), k))?;
     let profile = sketch_geom::build_profile(&evaluated).map_err(|k| (sk.span().start, k))?;
     let eval = |v: &crate::model::Value| params.eval(v).map_err(|k| (fspan, k));
     let kerr = |e: kernel::KernelError| (fspan, ModelErrorKind::Kernel(e));

@@ -157,7 +157,7 @@ pub fn evaluate_sketch(spec: &SketchSpec, params: &Params) -> Result<EvaluatedSk
         .map(|(i, c)| to_solver_constraint(params, c.get_ref()).map_err(|k| (SketchPart::Constraint(i), k)))
         .collect::<Result<Vec<_>, _>>()?;
     let input = sketch::Sketch { entities, constraints };
-    sketch::validate(&input).map_err(|e| (SketchPart::Whole, ModelErrorKind::Profile(format!("sketch '{}': {e}", spec.id))))?;
+    sketch::validate(&input).map_err(|e| (part_of(&e), ModelErrorKind::Profile(e.to_string())))?;
     let (entities, solution) = if input.constraints.is_empty() {
         (input.entities.clone(), None)
     } else {
@@ -221,6 +221,31 @@ pub fn build_profile(sk: &EvaluatedSketch) -> Result<Profile, ModelErrorKind> {
         outer: to_loop(&region.outer),
         holes: region.holes.iter().map(to_loop).collect(),
     })
+}
+
+/// Which entity or constraint a solver input error belongs to (for its file line).
+fn part_of(e: &sketch::SketchError) -> SketchPart {
+    use sketch::SketchError as E;
+    match e {
+        E::UnknownEntity { index, .. }
+        | E::BadReference { index, .. }
+        | E::WrongEntityKinds { index, .. }
+        | E::InvalidValue { index, .. }
+        | E::MissingValue { index, .. } => SketchPart::Constraint(*index),
+        E::InvalidEntity { entity, .. } => SketchPart::Entity(entity.clone()),
+        _ => SketchPart::Whole,
+    }
+}
+
+/// The byte offset in the model file of a sketch part (entity, constraint, or the sketch).
+pub fn part_offset(sk: &toml::Spanned<SketchSpec>, part: &SketchPart) -> usize {
+    let spec = sk.get_ref();
+    match part {
+        SketchPart::Entity(id) => spec.entities.iter().find(|e| e.get_ref().id() == id).map(|e| e.span().start),
+        SketchPart::Constraint(i) => spec.constraints.get(*i).map(|c| c.span().start),
+        SketchPart::Whole => None,
+    }
+    .unwrap_or(sk.span().start)
 }
 
 /// The start and end of a line entity (for a revolve axis given by entity id).

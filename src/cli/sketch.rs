@@ -76,9 +76,9 @@ pub fn run(a: &SketchArgs) -> ExitCode {
         let spec = s.get_ref();
         let ev = match features::sketch_geom::evaluate_sketch(spec, &params) {
             Ok(ev) => ev,
-            Err((_, k)) => {
-                let (line, _) = model.source.line_col(s.span().start);
-                eprintln!("error: {}:{line}: sketch '{}': {k}", a.model.display(), spec.id);
+            Err((part, k)) => {
+                let off = features::sketch_geom::part_offset(s, &part);
+                eprintln!("error: {}", model.source.error_at(off, Some(format!("sketch '{}'", spec.id)), k));
                 failed = true;
                 continue;
             }
@@ -89,8 +89,8 @@ pub fn run(a: &SketchArgs) -> ExitCode {
             None => sketch::solve(&ev.input, &sketch::SolveOptions::default()),
         };
         if let Err(e) = &result {
-            let (line, _) = model.source.line_col(s.span().start);
-            eprintln!("error: {}:{line}: sketch '{}': {e}", a.model.display(), spec.id);
+            let (line, col) = model.source.line_col(s.span().start);
+            eprintln!("error: {}:{line}:{col}: sketch '{}': {e}", model.source.path, spec.id);
             failed = true;
         }
         let rep = SketchReport::new(&spec.id, &result, &ev.input.entities);
