@@ -21,7 +21,9 @@ fn seg_json(plane: &kernel::math::Frame, s: &kernel::ops::ProfileSegment) -> Val
     let w = |p: kernel::math::DVec2| plane.to_world(p.x, p.y, 0.0).to_array();
     match &s.curve {
         Curve2::Line { .. } => json!({"kind": "line", "a": w(s.start()), "b": w(s.end())}),
-        Curve2::Circle { center, radius, .. } if (s.range.len() - std::f64::consts::TAU).abs() < 1e-12 => {
+        Curve2::Circle { center, radius, .. }
+            if (s.range.len() - std::f64::consts::TAU).abs() < 1e-12 =>
+        {
             json!({"kind": "circle", "center": w(*center), "normal": plane.z.to_array(), "radius": radius})
         }
         // The exact B-spline (poles, knots, weights), so both kernels see the same curve.
@@ -33,7 +35,9 @@ fn seg_json(plane: &kernel::math::Frame, s: &kernel::ops::ProfileSegment) -> Val
             "weights": n.weights,
         }),
         Curve2::Ellipse { .. } => {
-            let pts: Vec<[f64; 3]> = (0..=24).map(|k| w(s.curve.point(s.range.lerp(k as f64 / 24.0)))).collect();
+            let pts: Vec<[f64; 3]> = (0..=24)
+                .map(|k| w(s.curve.point(s.range.lerp(k as f64 / 24.0))))
+                .collect();
             json!({"kind": "bspline", "points": pts})
         }
         Curve2::Circle { .. } => {
@@ -70,14 +74,26 @@ fn main() {
         let params = &regen.params;
         // The profile and operation, for the OpenCascade side.
         let fspec = model.spec.features[0].get_ref();
-        let sk = model.spec.sketches.iter().find(|s| s.get_ref().id == fspec.sketch()).unwrap().get_ref();
-        let ev = features::sketch_geom::evaluate_sketch(sk, params).map_err(|e| e.1).unwrap();
+        let sk = model
+            .spec
+            .sketches
+            .iter()
+            .find(|s| s.get_ref().id == fspec.sketch())
+            .unwrap()
+            .get_ref();
+        let ev = features::sketch_geom::evaluate_sketch(sk, params)
+            .map_err(|e| e.1)
+            .unwrap();
         let profile = features::sketch_geom::build_profile(&ev).unwrap();
         let op = match fspec {
             features::model::FeatureSpec::Revolve { .. } => {
                 json!({"kind": "revolve", "origin": [0.0, 0.0, 0.0], "dir": [0.0, 0.0, 1.0], "angle": std::f64::consts::TAU})
             }
-            features::model::FeatureSpec::Extrude { distance, symmetric, .. } => {
+            features::model::FeatureSpec::Extrude {
+                distance,
+                symmetric,
+                ..
+            } => {
                 let (d, sym) = match (distance, symmetric) {
                     (Some(d), _) => (params.eval(d).unwrap(), false),
                     (_, Some(s)) => (params.eval(s).unwrap(), true),
@@ -91,20 +107,29 @@ fn main() {
         let t0 = Instant::now();
         let mut ntri = 0;
         for _ in 0..reps {
-            ntri = tessellate(body, &topts).expect("tessellates").triangles.len();
+            ntri = tessellate(body, &topts)
+                .expect("tessellates")
+                .triangles
+                .len();
         }
         let tess_s = t0.elapsed().as_secs_f64() / reps as f64;
         let t0 = Instant::now();
         let mut vol = 0.0;
         for _ in 0..reps {
-            vol = mass_properties(body, &PropsOptions::default()).expect("props").volume;
+            vol = mass_properties(body, &PropsOptions::default())
+                .expect("props")
+                .volume;
         }
         let props_s = t0.elapsed().as_secs_f64() / reps as f64;
         ours.push((ex, tess_s, ntri, props_s, vol));
     }
 
-    let python = std::env::var("RECAD_ORACLE_PYTHON")
-        .unwrap_or_else(|_| format!("{}/.cache/recad/oracle-venv/bin/python", std::env::var("HOME").unwrap_or_default()));
+    let python = std::env::var("RECAD_ORACLE_PYTHON").unwrap_or_else(|_| {
+        format!(
+            "{}/.cache/recad/oracle-venv/bin/python",
+            std::env::var("HOME").unwrap_or_default()
+        )
+    });
     let req = json!({"parts": parts, "reps": reps, "chord_tol": topts.chord_tol, "angle_tol": topts.angle_tol});
     let mut child = Command::new(&python)
         .arg(repo.join("tests/oracle/occ_kernel_bench.py"))
@@ -112,16 +137,38 @@ fn main() {
         .stdout(Stdio::piped())
         .spawn()
         .expect("start the OpenCascade anchor (run scripts/setup-oracle.sh)");
-    child.stdin.take().unwrap().write_all(req.to_string().as_bytes()).unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(req.to_string().as_bytes())
+        .unwrap();
     let out = child.wait_with_output().unwrap();
     assert!(out.status.success(), "OpenCascade anchor failed");
     let occ: Value = serde_json::from_slice(&out.stdout).expect("anchor JSON");
 
     println!("kernel benchmark: chord {} mm, angle {:.1} deg, {reps} repetitions, same parts in OpenCascade 7.9.3", topts.chord_tol, topts.angle_tol.to_degrees());
-    println!("{:<12} {:>10} {:>12} {:>12} {:>10} | {:>10} {:>12} {:>12} | {:>9} {:>9}", "part", "triangles", "tri/s", "us/tess", "us/props", "occ tris", "occ tri/s", "occ us/props", "tess x", "props x");
+    println!(
+        "{:<12} {:>10} {:>12} {:>12} {:>10} | {:>10} {:>12} {:>12} | {:>9} {:>9}",
+        "part",
+        "triangles",
+        "tri/s",
+        "us/tess",
+        "us/props",
+        "occ tris",
+        "occ tri/s",
+        "occ us/props",
+        "tess x",
+        "props x"
+    );
     for (ex, tess_s, ntri, props_s, vol) in ours {
         let o = &occ[ex];
-        let (otess, otri, oprops, ovol) = (o["tess_s"].as_f64().unwrap(), o["triangles"].as_f64().unwrap(), o["props_s"].as_f64().unwrap(), o["volume"].as_f64().unwrap());
+        let (otess, otri, oprops, ovol) = (
+            o["tess_s"].as_f64().unwrap(),
+            o["triangles"].as_f64().unwrap(),
+            o["props_s"].as_f64().unwrap(),
+            o["volume"].as_f64().unwrap(),
+        );
         println!(
             "{:<12} {:>10} {:>12.0} {:>12.1} {:>10.1} | {:>10} {:>12.0} {:>12.1} | {:>9.2} {:>9.2}   (volume rel. diff vs OCC {:.1e})",
             ex,

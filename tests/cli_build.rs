@@ -7,7 +7,11 @@ use std::f64::consts::PI;
 
 use common::*;
 
-fn build(model: &str, extra: &[&str], dir: &std::path::Path) -> (std::process::Output, serde_json::Value) {
+fn build(
+    model: &str,
+    extra: &[&str],
+    dir: &std::path::Path,
+) -> (std::process::Output, serde_json::Value) {
     let report = dir.join("report.json");
     let mut args = vec!["build", model, "--report", report.to_str().unwrap()];
     args.extend_from_slice(extra);
@@ -28,7 +32,14 @@ fn rel(a: f64, b: f64) -> f64 {
 
 /// Pappus: volume and area of the flange from its half-section, written independently of the
 /// kernel (rectangles, the fillet's square minus a quarter disc, and the boundary curves).
-fn flange_closed_form(bore_r: f64, hub_r: f64, flange_r: f64, flange_t: f64, hub_h: f64, fr: f64) -> (f64, f64) {
+fn flange_closed_form(
+    bore_r: f64,
+    hub_r: f64,
+    flange_r: f64,
+    flange_t: f64,
+    hub_h: f64,
+    fr: f64,
+) -> (f64, f64) {
     let rect_moment = |a: f64, b: f64, c: f64, d: f64| (d - c) * (b * b - a * a) / 2.0;
     let cx = hub_r + fr;
     let quarter_area = PI * fr * fr / 4.0;
@@ -39,13 +50,13 @@ fn flange_closed_form(bore_r: f64, hub_r: f64, flange_r: f64, flange_t: f64, hub
     let volume = 2.0 * PI * moment;
     // Boundary curves: (length, centroid radius).
     let lines = [
-        (flange_r - bore_r, 0.5 * (flange_r + bore_r)),   // bottom
-        (flange_t, flange_r),                             // rim
-        (flange_r - cx, 0.5 * (flange_r + cx)),           // flange face
-        (hub_h - flange_t - fr, hub_r),                   // hub side
-        (hub_r - bore_r, 0.5 * (hub_r + bore_r)),         // top
-        (hub_h, bore_r),                                  // bore
-        (PI * fr / 2.0, cx - 2.0 * fr / PI),              // fillet arc
+        (flange_r - bore_r, 0.5 * (flange_r + bore_r)), // bottom
+        (flange_t, flange_r),                           // rim
+        (flange_r - cx, 0.5 * (flange_r + cx)),         // flange face
+        (hub_h - flange_t - fr, hub_r),                 // hub side
+        (hub_r - bore_r, 0.5 * (hub_r + bore_r)),       // top
+        (hub_h, bore_r),                                // bore
+        (PI * fr / 2.0, cx - 2.0 * fr / PI),            // fillet arc
     ];
     let area = 2.0 * PI * lines.iter().map(|(l, x)| l * x).sum::<f64>();
     (volume, area)
@@ -59,8 +70,16 @@ fn flange_matches_pappus_and_is_valid() {
     let p = part(&r);
     assert_eq!(p["valid"], true);
     let (v, a) = flange_closed_form(10.0, 20.0, 50.0, 10.0, 28.0, 4.0);
-    assert!(rel(p["volume"].as_f64().unwrap(), v) < 1e-9, "volume {} vs {v}", p["volume"]);
-    assert!(rel(p["area"].as_f64().unwrap(), a) < 1e-9, "area {} vs {a}", p["area"]);
+    assert!(
+        rel(p["volume"].as_f64().unwrap(), v) < 1e-9,
+        "volume {} vs {v}",
+        p["volume"]
+    );
+    assert!(
+        rel(p["area"].as_f64().unwrap(), a) < 1e-9,
+        "area {} vs {a}",
+        p["area"]
+    );
     let c = p["centroid"].as_array().unwrap();
     assert!(c[0].as_f64().unwrap().abs() < 1e-9 && c[1].as_f64().unwrap().abs() < 1e-9);
     // Bounding box: the flange's outer radius around the axis, the hub height along it.
@@ -69,7 +88,10 @@ fn flange_matches_pappus_and_is_valid() {
         assert!((bb["min"][k].as_f64().unwrap() + 50.0).abs() < 1e-9);
         assert!((bb["max"][k].as_f64().unwrap() - 50.0).abs() < 1e-9);
     }
-    assert!((bb["min"][2].as_f64().unwrap()).abs() < 1e-9 && (bb["max"][2].as_f64().unwrap() - 28.0).abs() < 1e-9);
+    assert!(
+        (bb["min"][2].as_f64().unwrap()).abs() < 1e-9
+            && (bb["max"][2].as_f64().unwrap() - 28.0).abs() < 1e-9
+    );
     let st = &p["surface_types"];
     assert_eq!(st["torus"], 1, "the fillet revolves into a torus: {st}");
     assert_eq!(st["cylinder"], 3, "rim, hub and bore are cylinders: {st}");
@@ -79,7 +101,11 @@ fn flange_matches_pappus_and_is_valid() {
 #[test]
 fn flange_parameters_from_the_command_line() {
     let dir = tempfile::tempdir().unwrap();
-    let (_, r) = build(&example("flange"), &["--set", "hub_h=40", "--set", "bore_r=hub_r / 2 - 2"], dir.path());
+    let (_, r) = build(
+        &example("flange"),
+        &["--set", "hub_h=40", "--set", "bore_r=hub_r / 2 - 2"],
+        dir.path(),
+    );
     let (v, _) = flange_closed_form(8.0, 20.0, 50.0, 10.0, 40.0, 4.0);
     assert!(rel(part(&r)["volume"].as_f64().unwrap(), v) < 1e-9);
 }
@@ -92,9 +118,22 @@ fn block_matches_closed_form() {
     assert_eq!(p["valid"], true);
     let (w, h, rc, t, hr, sl, sr) = (100.0, 60.0, 8.0, 12.0, 5.0, 30.0, 5.0);
     let face = w * h - (4.0 - PI) * rc * rc - 2.0 * PI * hr * hr - (2.0 * sr * sl + PI * sr * sr);
-    let perimeter = 2.0 * (w - 2.0 * rc) + 2.0 * (h - 2.0 * rc) + 2.0 * PI * rc + 2.0 * 2.0 * PI * hr + 2.0 * sl + 2.0 * PI * sr;
-    assert!(rel(p["volume"].as_f64().unwrap(), face * t) < 1e-9, "volume {}", p["volume"]);
-    assert!(rel(p["area"].as_f64().unwrap(), 2.0 * face + perimeter * t) < 1e-9, "area {}", p["area"]);
+    let perimeter = 2.0 * (w - 2.0 * rc)
+        + 2.0 * (h - 2.0 * rc)
+        + 2.0 * PI * rc
+        + 2.0 * 2.0 * PI * hr
+        + 2.0 * sl
+        + 2.0 * PI * sr;
+    assert!(
+        rel(p["volume"].as_f64().unwrap(), face * t) < 1e-9,
+        "volume {}",
+        p["volume"]
+    );
+    assert!(
+        rel(p["area"].as_f64().unwrap(), 2.0 * face + perimeter * t) < 1e-9,
+        "area {}",
+        p["area"]
+    );
     // 8 outer sides + 2 holes + 4 slot sides + 2 caps.
     assert_eq!(p["faces"], 16);
 }
@@ -104,7 +143,10 @@ fn bspline_pad_scales_linearly_with_depth() {
     let dir = tempfile::tempdir().unwrap();
     let (_, r1) = build(&example("bspline_pad"), &[], dir.path());
     let (_, r2) = build(&example("bspline_pad"), &["--set", "depth=30"], dir.path());
-    let (v1, v2) = (part(&r1)["volume"].as_f64().unwrap(), part(&r2)["volume"].as_f64().unwrap());
+    let (v1, v2) = (
+        part(&r1)["volume"].as_f64().unwrap(),
+        part(&r2)["volume"].as_f64().unwrap(),
+    );
     assert_eq!(part(&r1)["valid"], true);
     assert!(rel(v2, 2.0 * v1) < 1e-9, "{v1} {v2}");
     assert_eq!(part(&r1)["surface_types"]["extrusion"], 1);
@@ -114,8 +156,18 @@ fn bspline_pad_scales_linearly_with_depth() {
 
 fn name_sets(r: &serde_json::Value) -> (Vec<String>, Vec<String>) {
     let p = part(r);
-    let mut f: Vec<String> = p["face_names"].as_array().unwrap().iter().map(|s| s.as_str().unwrap().to_string()).collect();
-    let mut e: Vec<String> = p["edge_names"].as_array().unwrap().iter().map(|s| s.as_str().unwrap().to_string()).collect();
+    let mut f: Vec<String> = p["face_names"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s.as_str().unwrap().to_string())
+        .collect();
+    let mut e: Vec<String> = p["edge_names"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s.as_str().unwrap().to_string())
+        .collect();
     f.sort();
     e.sort();
     (f, e)
@@ -123,7 +175,12 @@ fn name_sets(r: &serde_json::Value) -> (Vec<String>, Vec<String>) {
 
 #[test]
 fn names_survive_a_dimension_change() {
-    for (ex, set) in [("flange", "hub_h=35"), ("flange", "fillet_r=6"), ("block", "slot_len=20"), ("bspline_pad", "crest=4")] {
+    for (ex, set) in [
+        ("flange", "hub_h=35"),
+        ("flange", "fillet_r=6"),
+        ("block", "slot_len=20"),
+        ("bspline_pad", "crest=4"),
+    ] {
         let dir = tempfile::tempdir().unwrap();
         let (_, a) = build(&example(ex), &[], dir.path());
         let (_, b) = build(&example(ex), &["--set", set], dir.path());
@@ -140,7 +197,11 @@ fn names_survive_a_dimension_change() {
 fn stl_output_is_closed() {
     let dir = tempfile::tempdir().unwrap();
     let stl = dir.path().join("flange.stl");
-    build(&example("flange"), &["--out", stl.to_str().unwrap()], dir.path());
+    build(
+        &example("flange"),
+        &["--out", stl.to_str().unwrap()],
+        dir.path(),
+    );
     let bytes = std::fs::read(&stl).unwrap();
     let n = u32::from_le_bytes(bytes[80..84].try_into().unwrap()) as usize;
     assert_eq!(bytes.len(), 84 + 50 * n);
@@ -178,7 +239,14 @@ fn failing(text: &str, expect: &[&str]) -> String {
     // A previous good output must survive the failed run untouched.
     std::fs::write(&out_stl, b"last good").unwrap();
     let fresh = dir.path().join("fresh.step");
-    let o = recad(&["build", &model, "--out", out_stl.to_str().unwrap(), "--out", fresh.to_str().unwrap()]);
+    let o = recad(&[
+        "build",
+        &model,
+        "--out",
+        out_stl.to_str().unwrap(),
+        "--out",
+        fresh.to_str().unwrap(),
+    ]);
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(1), "exit code for {expect:?}: {err}");
     assert!(err.contains("bad.toml:"), "names the file: {err}");
@@ -187,7 +255,10 @@ fn failing(text: &str, expect: &[&str]) -> String {
     }
     assert_eq!(std::fs::read(&out_stl).unwrap(), b"last good");
     assert!(!fresh.exists());
-    let leftovers: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+    let leftovers: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
     assert_eq!(leftovers.len(), 2, "no temporary files left: {leftovers:?}");
     err
 }
@@ -236,8 +307,9 @@ fn revolve_axis_crossing_the_profile_is_refused() {
 
 #[test]
 fn unknown_parameter_in_an_entity_names_the_entity_line() {
-    let text = rect_sketch("{ id = \"c\", type = \"circle\", center = [0, 0], radius = \"nope\" },\n")
-        + "[[feature]]\nid = \"pad\"\ntype = \"extrude\"\nsketch = \"s\"\ndistance = 3\n";
+    let text =
+        rect_sketch("{ id = \"c\", type = \"circle\", center = [0, 0], radius = \"nope\" },\n")
+            + "[[feature]]\nid = \"pad\"\ntype = \"extrude\"\nsketch = \"s\"\ndistance = 3\n";
     let err = failing(&text, &["unknown parameter 'nope'"]);
     assert!(err.contains("bad.toml:9:"), "the entity's line: {err}");
 }
@@ -250,6 +322,11 @@ fn usage_errors_exit_2() {
     assert!(stderr(&o).contains("nosuch"));
     let o = recad(&["build", dir.path().join("missing.toml").to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
-    let o = recad(&["build", &example("block"), "--out", "/nonexistent-dir/x.stl"]);
+    let o = recad(&[
+        "build",
+        &example("block"),
+        "--out",
+        "/nonexistent-dir/x.stl",
+    ]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
 }

@@ -773,7 +773,10 @@ fn negative_entity_radius_is_rejected_with_file_and_line() {
     let err = stderr(&out);
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(
-        err.contains(&format!("error: {model}:{}:", line_of(&text, r#"id = "c1""#))),
+        err.contains(&format!(
+            "error: {model}:{}:",
+            line_of(&text, r#"id = "c1""#)
+        )),
         "{err}"
     );
     assert!(err.contains("c1") && err.contains("-3"), "{err}");

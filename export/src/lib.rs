@@ -58,8 +58,18 @@ fn write_parts_stl(parts: &[Part], path: &Path, opts: &ExportOptions) -> Result<
         });
     }
     let p = &parts[0];
-    let stl_opts = StlOptions { name: p.name.clone(), ..StlOptions::default() };
-    write_body_stl(&p.name, p.body, path, &kernel::tess::TessOptions::default(), &stl_opts, &opts.tolerance)
+    let stl_opts = StlOptions {
+        name: p.name.clone(),
+        ..StlOptions::default()
+    };
+    write_body_stl(
+        &p.name,
+        p.body,
+        path,
+        &kernel::tess::TessOptions::default(),
+        &stl_opts,
+        &opts.tolerance,
+    )
 }
 
 /// The checks every writer runs before writing anything: at least one part, valid colours,

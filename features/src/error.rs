@@ -33,12 +33,21 @@ impl fmt::Display for ModelErrorKind {
         match self {
             ModelErrorKind::Syntax(s) => write!(f, "{s}"),
             ModelErrorKind::UnsupportedSchema { found, supported } => {
-                write!(f, "schema version {found} is not supported (this program reads {supported})")
+                write!(
+                    f,
+                    "schema version {found} is not supported (this program reads {supported})"
+                )
             }
             ModelErrorKind::UnknownName { what, name } => write!(f, "unknown {what} '{name}'"),
             ModelErrorKind::DuplicateId { what, id } => write!(f, "duplicate {what} id '{id}'"),
-            ModelErrorKind::Expression { expr, reason } => write!(f, "in expression '{expr}': {reason}"),
-            ModelErrorKind::Cycle { names } => write!(f, "parameters depend on each other in a cycle: {}", names.join(" -> ")),
+            ModelErrorKind::Expression { expr, reason } => {
+                write!(f, "in expression '{expr}': {reason}")
+            }
+            ModelErrorKind::Cycle { names } => write!(
+                f,
+                "parameters depend on each other in a cycle: {}",
+                names.join(" -> ")
+            ),
             ModelErrorKind::InvalidValue { what, value } => write!(f, "invalid {what}: {value}"),
             ModelErrorKind::Profile(s) => write!(f, "{s}"),
             ModelErrorKind::Kernel(e) => write!(f, "{e}"),

@@ -30,7 +30,11 @@ pub enum ExprError {
     #[error("unknown function '{0}'")]
     UnknownFunction(String),
     #[error("function '{name}' takes {expected} argument(s), got {got}")]
-    Arity { name: String, expected: usize, got: usize },
+    Arity {
+        name: String,
+        expected: usize,
+        got: usize,
+    },
     #[error("result is not a finite number")]
     NotFinite,
 }
@@ -70,7 +74,10 @@ fn tokenize(s: &str) -> Result<Vec<(Tok, usize)>, ExprError> {
                 }
             }
             let text = &s[start..i];
-            let v: f64 = text.parse().map_err(|_| ExprError::Unexpected { found: text.into(), pos: start + 1 })?;
+            let v: f64 = text.parse().map_err(|_| ExprError::Unexpected {
+                found: text.into(),
+                pos: start + 1,
+            })?;
             out.push((Tok::Num(v), start));
         } else if c.is_ascii_alphabetic() || c == '_' {
             let start = i;
@@ -82,7 +89,10 @@ fn tokenize(s: &str) -> Result<Vec<(Tok, usize)>, ExprError> {
             out.push((Tok::Op(c), i));
             i += 1;
         } else {
-            return Err(ExprError::Unexpected { found: c.to_string(), pos: i + 1 });
+            return Err(ExprError::Unexpected {
+                found: c.to_string(),
+                pos: i + 1,
+            });
         }
     }
     Ok(out)
@@ -268,12 +278,19 @@ impl Expr {
                 }
             }
             Expr::Call(name, args) => {
-                let vals: Vec<f64> = args.iter().map(|a| a.eval_inner(lookup)).collect::<Result<_, _>>()?;
+                let vals: Vec<f64> = args
+                    .iter()
+                    .map(|a| a.eval_inner(lookup))
+                    .collect::<Result<_, _>>()?;
                 let arity = |n: usize| {
                     if vals.len() == n {
                         Ok(())
                     } else {
-                        Err(ExprError::Arity { name: name.clone(), expected: n, got: vals.len() })
+                        Err(ExprError::Arity {
+                            name: name.clone(),
+                            expected: n,
+                            got: vals.len(),
+                        })
                     }
                 };
                 match name.as_str() {
@@ -342,7 +359,10 @@ mod tests {
     fn errors_are_specific() {
         assert_eq!(ev("a + c"), Err(ExprError::UnknownName("c".into())));
         assert!(matches!(ev("a +"), Err(ExprError::UnexpectedEnd)));
-        assert!(matches!(ev("a $ b"), Err(ExprError::Unexpected { pos: 3, .. })));
+        assert!(matches!(
+            ev("a $ b"),
+            Err(ExprError::Unexpected { pos: 3, .. })
+        ));
         assert!(matches!(ev("1 / 0"), Err(ExprError::NotFinite)));
         assert!(matches!(ev("sqrt(1, 2)"), Err(ExprError::Arity { .. })));
         assert!(matches!(ev("foo(1)"), Err(ExprError::UnknownFunction(_))));
@@ -351,6 +371,9 @@ mod tests {
     #[test]
     fn names_lists_dependencies_without_constants() {
         let e = parse("a * pi + sqrt(b) + a").unwrap();
-        assert_eq!(e.names().into_iter().collect::<Vec<_>>(), vec!["a".to_string(), "b".to_string()]);
+        assert_eq!(
+            e.names().into_iter().collect::<Vec<_>>(),
+            vec!["a".to_string(), "b".to_string()]
+        );
     }
 }

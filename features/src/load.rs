@@ -18,7 +18,11 @@ impl SourceFile {
         let text = text.into();
         let mut line_starts = vec![0];
         line_starts.extend(text.match_indices('\n').map(|(i, _)| i + 1));
-        SourceFile { path: path.into(), text, line_starts }
+        SourceFile {
+            path: path.into(),
+            text,
+            line_starts,
+        }
     }
 
     /// 1-based line and column of a byte offset.
@@ -29,9 +33,20 @@ impl SourceFile {
     }
 
     /// An error located at a byte offset.
-    pub fn error_at(&self, offset: usize, context: Option<String>, kind: ModelErrorKind) -> ModelError {
+    pub fn error_at(
+        &self,
+        offset: usize,
+        context: Option<String>,
+        kind: ModelErrorKind,
+    ) -> ModelError {
         let (line, column) = self.line_col(offset);
-        ModelError { file: self.path.clone(), line, column, context, kind }
+        ModelError {
+            file: self.path.clone(),
+            line,
+            column,
+            context,
+            kind,
+        }
     }
 }
 
@@ -46,7 +61,10 @@ impl Model {
     /// The part name: the file's `name`, else the file stem.
     pub fn name(&self) -> String {
         self.spec.name.clone().unwrap_or_else(|| {
-            Path::new(&self.source.path).file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "part".into())
+            Path::new(&self.source.path)
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "part".into())
         })
     }
 }
@@ -71,13 +89,20 @@ pub fn load_model(path: &Path) -> Result<Model, ModelError> {
 pub fn parse_model(source: SourceFile) -> Result<Model, ModelError> {
     let spec: ModelSpec = toml::from_str(&source.text).map_err(|e| {
         let offset = e.span().map(|s| s.start).unwrap_or(0);
-        source.error_at(offset, None, ModelErrorKind::Syntax(e.message().to_string()))
+        source.error_at(
+            offset,
+            None,
+            ModelErrorKind::Syntax(e.message().to_string()),
+        )
     })?;
     if *spec.schema.get_ref() != SCHEMA_VERSION {
         return Err(source.error_at(
             spec.schema.span().start,
             None,
-            ModelErrorKind::UnsupportedSchema { found: *spec.schema.get_ref(), supported: SCHEMA_VERSION },
+            ModelErrorKind::UnsupportedSchema {
+                found: *spec.schema.get_ref(),
+                supported: SCHEMA_VERSION,
+            },
         ));
     }
     let mut seen = std::collections::BTreeSet::new();
@@ -86,7 +111,10 @@ pub fn parse_model(source: SourceFile) -> Result<Model, ModelError> {
             return Err(source.error_at(
                 s.span().start,
                 None,
-                ModelErrorKind::DuplicateId { what: "sketch", id: s.get_ref().id.clone() },
+                ModelErrorKind::DuplicateId {
+                    what: "sketch",
+                    id: s.get_ref().id.clone(),
+                },
             ));
         }
         let mut ents = std::collections::BTreeSet::new();
@@ -95,7 +123,10 @@ pub fn parse_model(source: SourceFile) -> Result<Model, ModelError> {
                 return Err(source.error_at(
                     e.span().start,
                     Some(format!("sketch '{}'", s.get_ref().id)),
-                    ModelErrorKind::DuplicateId { what: "entity", id: e.get_ref().id().to_string() },
+                    ModelErrorKind::DuplicateId {
+                        what: "entity",
+                        id: e.get_ref().id().to_string(),
+                    },
                 ));
             }
         }
@@ -106,7 +137,10 @@ pub fn parse_model(source: SourceFile) -> Result<Model, ModelError> {
             return Err(source.error_at(
                 f.span().start,
                 None,
-                ModelErrorKind::DuplicateId { what: "feature", id: f.get_ref().id().to_string() },
+                ModelErrorKind::DuplicateId {
+                    what: "feature",
+                    id: f.get_ref().id().to_string(),
+                },
             ));
         }
     }
@@ -138,7 +172,13 @@ mod tests {
     #[test]
     fn schema_version_checked() {
         let e = parse_model(SourceFile::new("m.toml", "schema = 7\n")).unwrap_err();
-        assert_eq!(e.kind, ModelErrorKind::UnsupportedSchema { found: 7, supported: 1 });
+        assert_eq!(
+            e.kind,
+            ModelErrorKind::UnsupportedSchema {
+                found: 7,
+                supported: 1
+            }
+        );
         assert_eq!(e.line, 1);
     }
 

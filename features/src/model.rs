@@ -221,7 +221,9 @@ impl FeatureSpec {
     /// The body the feature contributes to (`PartBody` unless named).
     pub fn body(&self) -> &str {
         match self {
-            FeatureSpec::Extrude { body, .. } | FeatureSpec::Revolve { body, .. } => body.as_deref().unwrap_or("PartBody"),
+            FeatureSpec::Extrude { body, .. } | FeatureSpec::Revolve { body, .. } => {
+                body.as_deref().unwrap_or("PartBody")
+            }
         }
     }
 }

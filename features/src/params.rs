@@ -26,10 +26,19 @@ impl Params {
         match v {
             Value::Num(x) => Ok(*x),
             Value::Expr(s) => {
-                let e = expr::parse(s).map_err(|e| ModelErrorKind::Expression { expr: s.clone(), reason: e.to_string() })?;
+                let e = expr::parse(s).map_err(|e| ModelErrorKind::Expression {
+                    expr: s.clone(),
+                    reason: e.to_string(),
+                })?;
                 e.eval(&|n| self.get(n)).map_err(|e| match e {
-                    expr::ExprError::UnknownName(n) => ModelErrorKind::UnknownName { what: "parameter", name: n },
-                    other => ModelErrorKind::Expression { expr: s.clone(), reason: other.to_string() },
+                    expr::ExprError::UnknownName(n) => ModelErrorKind::UnknownName {
+                        what: "parameter",
+                        name: n,
+                    },
+                    other => ModelErrorKind::Expression {
+                        expr: s.clone(),
+                        reason: other.to_string(),
+                    },
                 })
             }
         }
@@ -46,12 +55,17 @@ pub struct Override {
 impl std::str::FromStr for Override {
     type Err = String;
     fn from_str(s: &str) -> Result<Override, String> {
-        let (n, e) = s.split_once('=').ok_or_else(|| format!("expected NAME=EXPR, got '{s}'"))?;
+        let (n, e) = s
+            .split_once('=')
+            .ok_or_else(|| format!("expected NAME=EXPR, got '{s}'"))?;
         let name = n.trim().to_string();
         if name.is_empty() {
             return Err(format!("missing parameter name in '{s}'"));
         }
-        Ok(Override { name, expr: e.trim().to_string() })
+        Ok(Override {
+            name,
+            expr: e.trim().to_string(),
+        })
     }
 }
 
@@ -80,18 +94,36 @@ pub fn evaluate(model: &Model, overrides: &[Override]) -> Result<Params, ModelEr
                     line: 0,
                     column: 0,
                     context: Some(format!("override '{}={}'", o.name, o.expr)),
-                    kind: ModelErrorKind::UnknownName { what: "parameter", name: o.name.clone() },
+                    kind: ModelErrorKind::UnknownName {
+                        what: "parameter",
+                        name: o.name.clone(),
+                    },
                 })
             }
         }
     }
-    let at = |name: &str, kind| src.error_at(texts[name].1, Some(format!("parameter '{name}'")), kind);
+    let at =
+        |name: &str, kind| src.error_at(texts[name].1, Some(format!("parameter '{name}'")), kind);
     let mut parsed: BTreeMap<String, Expr> = BTreeMap::new();
     for (name, (text, _)) in &texts {
-        let e = expr::parse(text).map_err(|e| at(name, ModelErrorKind::Expression { expr: text.clone(), reason: e.to_string() }))?;
+        let e = expr::parse(text).map_err(|e| {
+            at(
+                name,
+                ModelErrorKind::Expression {
+                    expr: text.clone(),
+                    reason: e.to_string(),
+                },
+            )
+        })?;
         for dep in e.names() {
             if !texts.contains_key(&dep) {
-                return Err(at(name, ModelErrorKind::UnknownName { what: "parameter", name: dep }));
+                return Err(at(
+                    name,
+                    ModelErrorKind::UnknownName {
+                        what: "parameter",
+                        name: dep,
+                    },
+                ));
             }
         }
         parsed.insert(name.clone(), e);
@@ -120,9 +152,15 @@ pub fn evaluate(model: &Model, overrides: &[Override]) -> Result<Params, ModelEr
             visit(&dep, parsed, params, stack, done)?;
         }
         stack.pop();
-        let v = e
-            .eval(&|n| params.values.get(n).copied())
-            .map_err(|err| (name.to_string(), ModelErrorKind::Expression { expr: name.to_string(), reason: err.to_string() }))?;
+        let v = e.eval(&|n| params.values.get(n).copied()).map_err(|err| {
+            (
+                name.to_string(),
+                ModelErrorKind::Expression {
+                    expr: name.to_string(),
+                    reason: err.to_string(),
+                },
+            )
+        })?;
         params.values.insert(name.to_string(), v);
         done.insert(name.to_string());
         Ok(())
@@ -141,7 +179,11 @@ mod tests {
     use crate::load::{parse_model, SourceFile};
 
     fn model(params: &str) -> Model {
-        parse_model(SourceFile::new("m.toml", format!("schema = 1\n[parameters]\n{params}"))).unwrap()
+        parse_model(SourceFile::new(
+            "m.toml",
+            format!("schema = 1\n[parameters]\n{params}"),
+        ))
+        .unwrap()
     }
 
     #[test]
@@ -176,6 +218,12 @@ mod tests {
         let m = model("a = 1\nb = \"a + nope\"\n");
         let e = evaluate(&m, &[]).unwrap_err();
         assert_eq!(e.line, 4);
-        assert_eq!(e.kind, ModelErrorKind::UnknownName { what: "parameter", name: "nope".into() });
+        assert_eq!(
+            e.kind,
+            ModelErrorKind::UnknownName {
+                what: "parameter",
+                name: "nope".into()
+            }
+        );
     }
 }

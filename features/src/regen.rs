@@ -63,7 +63,11 @@ impl Regeneration {
 /// # Errors
 /// Parameter errors stop everything (no feature can be evaluated); feature errors are recorded
 /// in the returned [`Regeneration`].
-pub fn regenerate(model: &Model, overrides: &[Override], tol: &Tolerance) -> Result<Regeneration, ModelError> {
+pub fn regenerate(
+    model: &Model,
+    overrides: &[Override],
+    tol: &Tolerance,
+) -> Result<Regeneration, ModelError> {
     let params = params::evaluate(model, overrides)?;
     let src = &model.source;
     let mut bodies: Vec<(String, Body)> = Vec::new();
@@ -106,7 +110,14 @@ pub fn regenerate(model: &Model, overrides: &[Override], tol: &Tolerance) -> Res
             Ok((b, h)) => {
                 bodies.push((body_name.clone(), b));
                 histories.insert(spec.id().to_string(), h);
-                outcomes.push(FeatureOutcome { id: spec.id().into(), body: body_name, line, status: FeatureStatus::Ok, ms, error: None });
+                outcomes.push(FeatureOutcome {
+                    id: spec.id().into(),
+                    body: body_name,
+                    line,
+                    status: FeatureStatus::Ok,
+                    ms,
+                    error: None,
+                });
             }
             Err((off, kind)) => {
                 let err = src.error_at(off, ctx, kind);
@@ -122,12 +133,23 @@ pub fn regenerate(model: &Model, overrides: &[Override], tol: &Tolerance) -> Res
             }
         }
     }
-    Ok(Regeneration { name: model.name(), params, bodies, histories, features: outcomes })
+    Ok(Regeneration {
+        name: model.name(),
+        params,
+        bodies,
+        histories,
+        features: outcomes,
+    })
 }
 
 type FeatureResult = Result<(Body, History), (usize, ModelErrorKind)>;
 
-fn run_feature(model: &Model, spec: &FeatureSpec, params: &Params, tol: &Tolerance) -> FeatureResult {
+fn run_feature(
+    model: &Model,
+    spec: &FeatureSpec,
+    params: &Params,
+    tol: &Tolerance,
+) -> FeatureResult {
     let fspan = model
         .spec
         .features
@@ -140,15 +162,28 @@ fn run_feature(model: &Model, spec: &FeatureSpec, params: &Params, tol: &Toleran
         .sketches
         .iter()
         .find(|s| s.get_ref().id == spec.sketch())
-        .ok_or((fspan, ModelErrorKind::UnknownName { what: "sketch", name: spec.sketch().to_string() }))?;
+        .ok_or((
+            fspan,
+            ModelErrorKind::UnknownName {
+                what: "sketch",
+                name: spec.sketch().to_string(),
+            },
+        ))?;
     let sk_spec = sk.get_ref();
-    let evaluated =
-        sketch_geom::evaluate_sketch(sk_spec, params).map_err(|(part, k)| (sketch_geom::part_offset(sk, &part), k))?;
+    let evaluated = sketch_geom::evaluate_sketch(sk_spec, params)
+        .map_err(|(part, k)| (sketch_geom::part_offset(sk, &part), k))?;
     let profile = sketch_geom::build_profile(&evaluated).map_err(|k| (sk.span().start, k))?;
     let eval = |v: &crate::model::Value| params.eval(v).map_err(|k| (fspan, k));
     let kerr = |e: kernel::KernelError| (fspan, ModelErrorKind::Kernel(e));
     match spec {
-        FeatureSpec::Extrude { id, distance, symmetric, forward, backward, .. } => {
+        FeatureSpec::Extrude {
+            id,
+            distance,
+            symmetric,
+            forward,
+            backward,
+            ..
+        } => {
             use kernel::ops::extrude::Extent;
             let extent = match (distance, symmetric, forward, backward) {
                 (Some(d), None, None, None) => Extent::Distance(eval(d)?),
@@ -172,7 +207,12 @@ fn run_feature(model: &Model, spec: &FeatureSpec, params: &Params, tol: &Toleran
             };
             kernel::ops::extrude::extrude(id, &profile, extent, tol).map_err(kerr)
         }
-        FeatureSpec::Revolve { id, axis, angle_deg, .. } => {
+        FeatureSpec::Revolve {
+            id,
+            axis,
+            angle_deg,
+            ..
+        } => {
             use kernel::ops::revolve::{Angle, Axis};
             let (o2, d2) = match axis {
                 AxisSpec::Line { origin, dir } => (
@@ -182,7 +222,10 @@ fn run_feature(model: &Model, spec: &FeatureSpec, params: &Params, tol: &Toleran
                 AxisSpec::Entity(name) => {
                     let (a, b) = sketch_geom::line_of(&evaluated, name).ok_or((
                         fspan,
-                        ModelErrorKind::InvalidValue { what: "revolve axis".into(), value: format!("'{name}' is not a line of sketch '{}'", evaluated.id) },
+                        ModelErrorKind::InvalidValue {
+                            what: "revolve axis".into(),
+                            value: format!("'{name}' is not a line of sketch '{}'", evaluated.id),
+                        },
                     ))?;
                     (a, b - a)
                 }
@@ -201,7 +244,8 @@ fn run_feature(model: &Model, spec: &FeatureSpec, params: &Params, tol: &Toleran
                     }
                 }
             };
-            kernel::ops::revolve::revolve(id, &profile, Axis { origin, dir }, angle, tol).map_err(kerr)
+            kernel::ops::revolve::revolve(id, &profile, Axis { origin, dir }, angle, tol)
+                .map_err(kerr)
         }
     }
 }

@@ -57,7 +57,11 @@ pub struct Report {
 }
 
 /// The report of one body. Mass properties are exact (quadrature on the true surfaces).
-pub fn part_report(name: &str, body: &Body, tol: &Tolerance) -> Result<PartReport, kernel::KernelError> {
+pub fn part_report(
+    name: &str,
+    body: &Body,
+    tol: &Tolerance,
+) -> Result<PartReport, kernel::KernelError> {
     let check = kernel::check::check(body, tol);
     let mp = mass_properties(body, &PropsOptions::default())?;
     let bb = kernel::bounds::exact_bbox(body);
@@ -70,12 +74,18 @@ pub fn part_report(name: &str, body: &Body, tol: &Tolerance) -> Result<PartRepor
         volume: mp.volume,
         area: mp.area,
         centroid: mp.centroid.to_array(),
-        bbox: BBox { min: bb.min.to_array(), max: bb.max.to_array() },
+        bbox: BBox {
+            min: bb.min.to_array(),
+            max: bb.max.to_array(),
+        },
         faces: body.face_count(),
         edges: body.edge_count(),
         vertices: body.vertex_count(),
         valid: check.is_valid(),
-        findings: check.errors().map(|f| format!("{}: {}", f.name, f.message)).collect(),
+        findings: check
+            .errors()
+            .map(|f| format!("{}: {}", f.name, f.message))
+            .collect(),
         face_names: body.names.faces.iter().map(|n| n.to_string()).collect(),
         edge_names: body.names.edges.iter().map(|n| n.to_string()).collect(),
         surface_types,

@@ -44,7 +44,11 @@ fn p2(params: &Params, p: &Point2Spec) -> Result<[f64; 2], ModelErrorKind> {
 }
 
 fn p3(params: &Params, p: &Point3Spec) -> Result<DVec3, ModelErrorKind> {
-    Ok(DVec3::new(params.eval(&p[0])?, params.eval(&p[1])?, params.eval(&p[2])?))
+    Ok(DVec3::new(
+        params.eval(&p[0])?,
+        params.eval(&p[1])?,
+        params.eval(&p[2])?,
+    ))
 }
 
 /// The frame of a sketch plane.
@@ -52,11 +56,28 @@ pub fn plane_frame(params: &Params, spec: &PlaneSpec) -> Result<Frame, ModelErro
     match spec {
         PlaneSpec::Named(n) => match n.to_ascii_uppercase().as_str() {
             "XY" => Ok(Frame::WORLD),
-            "XZ" => Ok(Frame { origin: DVec3::ZERO, x: DVec3::X, y: DVec3::Z, z: -DVec3::Y }),
-            "YZ" => Ok(Frame { origin: DVec3::ZERO, x: DVec3::Y, y: DVec3::Z, z: DVec3::X }),
-            _ => Err(ModelErrorKind::UnknownName { what: "plane (XY, XZ, YZ or a table)", name: n.clone() }),
+            "XZ" => Ok(Frame {
+                origin: DVec3::ZERO,
+                x: DVec3::X,
+                y: DVec3::Z,
+                z: -DVec3::Y,
+            }),
+            "YZ" => Ok(Frame {
+                origin: DVec3::ZERO,
+                x: DVec3::Y,
+                y: DVec3::Z,
+                z: DVec3::X,
+            }),
+            _ => Err(ModelErrorKind::UnknownName {
+                what: "plane (XY, XZ, YZ or a table)",
+                name: n.clone(),
+            }),
         },
-        PlaneSpec::Custom { origin, normal, x_dir } => {
+        PlaneSpec::Custom {
+            origin,
+            normal,
+            x_dir,
+        } => {
             let (o, n, x) = (p3(params, origin)?, p3(params, normal)?, p3(params, x_dir)?);
             Frame::from_z_x(o, n, x).ok_or_else(|| ModelErrorKind::InvalidValue {
                 what: "sketch plane".into(),
@@ -70,23 +91,41 @@ fn positive(what: &str, id: &str, v: f64) -> Result<f64, ModelErrorKind> {
     if v.is_finite() && v > 0.0 {
         Ok(v)
     } else {
-        Err(ModelErrorKind::InvalidValue { what: format!("{what} of '{id}'"), value: format!("{v}") })
+        Err(ModelErrorKind::InvalidValue {
+            what: format!("{what} of '{id}'"),
+            value: format!("{v}"),
+        })
     }
 }
 
 /// One model entity as a solver entity (degrees -> radians, values evaluated).
-pub fn to_solver_entity(params: &Params, e: &EntitySpec) -> Result<sketch::EntitySpec, ModelErrorKind> {
+pub fn to_solver_entity(
+    params: &Params,
+    e: &EntitySpec,
+) -> Result<sketch::EntitySpec, ModelErrorKind> {
     let geometry = match e {
-        EntitySpec::Point { at, .. } => Geometry::Point { at: p2(params, at)? },
+        EntitySpec::Point { at, .. } => Geometry::Point {
+            at: p2(params, at)?,
+        },
         EntitySpec::Line { id, from, to, .. } => {
             let (a, b) = (p2(params, from)?, p2(params, to)?);
             let len = DVec2::from(a).distance(DVec2::from(b));
             if !(len > JOIN_TOLERANCE) {
-                return Err(ModelErrorKind::InvalidValue { what: format!("length of line '{id}'"), value: format!("{len}") });
+                return Err(ModelErrorKind::InvalidValue {
+                    what: format!("length of line '{id}'"),
+                    value: format!("{len}"),
+                });
             }
             Geometry::Line { start: a, end: b }
         }
-        EntitySpec::Arc { id, center, radius, start_deg, end_deg, .. } => {
+        EntitySpec::Arc {
+            id,
+            center,
+            radius,
+            start_deg,
+            end_deg,
+            ..
+        } => {
             let a0 = params.eval(start_deg)?.to_radians();
             let mut a1 = params.eval(end_deg)?.to_radians();
             while a1 <= a0 {
@@ -95,47 +134,91 @@ pub fn to_solver_entity(params: &Params, e: &EntitySpec) -> Result<sketch::Entit
             if a1 - a0 >= std::f64::consts::TAU {
                 a1 -= std::f64::consts::TAU;
             }
-            Geometry::Arc { center: p2(params, center)?, radius: positive("radius", id, params.eval(radius)?)?, start_angle: a0, end_angle: a1 }
+            Geometry::Arc {
+                center: p2(params, center)?,
+                radius: positive("radius", id, params.eval(radius)?)?,
+                start_angle: a0,
+                end_angle: a1,
+            }
         }
-        EntitySpec::Circle { id, center, radius, .. } => {
-            Geometry::Circle { center: p2(params, center)?, radius: positive("radius", id, params.eval(radius)?)? }
-        }
-        EntitySpec::Ellipse { id, center, major, minor, angle_deg, .. } => {
+        EntitySpec::Circle {
+            id, center, radius, ..
+        } => Geometry::Circle {
+            center: p2(params, center)?,
+            radius: positive("radius", id, params.eval(radius)?)?,
+        },
+        EntitySpec::Ellipse {
+            id,
+            center,
+            major,
+            minor,
+            angle_deg,
+            ..
+        } => {
             let a = positive("major radius", id, params.eval(major)?)?;
             let b = positive("minor radius", id, params.eval(minor)?)?;
             let rotation = match angle_deg {
                 Some(v) => params.eval(v)?.to_radians(),
                 None => 0.0,
             };
-            Geometry::Ellipse { center: p2(params, center)?, major: a, minor: b, rotation }
+            Geometry::Ellipse {
+                center: p2(params, center)?,
+                major: a,
+                minor: b,
+                rotation,
+            }
         }
-        EntitySpec::Bspline { points, .. } => {
-            Geometry::Bspline { points: points.iter().map(|p| p2(params, p)).collect::<Result<_, _>>()? }
-        }
+        EntitySpec::Bspline { points, .. } => Geometry::Bspline {
+            points: points
+                .iter()
+                .map(|p| p2(params, p))
+                .collect::<Result<_, _>>()?,
+        },
     };
-    Ok(sketch::EntitySpec { id: e.id().to_string(), construction: e.construction(), external: false, geometry })
+    Ok(sketch::EntitySpec {
+        id: e.id().to_string(),
+        construction: e.construction(),
+        external: false,
+        geometry,
+    })
 }
 
 /// One model constraint (a TOML table with the solver's keys) with its values evaluated:
 /// `value` may be an expression, angles are degrees in the file; `at` points likewise.
-pub fn to_solver_constraint(params: &Params, table: &toml::Table) -> Result<sketch::ConstraintSpec, ModelErrorKind> {
+pub fn to_solver_constraint(
+    params: &Params,
+    table: &toml::Table,
+) -> Result<sketch::ConstraintSpec, ModelErrorKind> {
     let mut t = table.clone();
-    let id = t.get("id").and_then(|v| v.as_str()).unwrap_or("?").to_string();
+    let id = t
+        .get("id")
+        .and_then(|v| v.as_str())
+        .unwrap_or("?")
+        .to_string();
     let is_angle = t.get("type").and_then(|v| v.as_str()) == Some("angle");
     let eval = |v: &toml::Value| -> Result<f64, ModelErrorKind> {
-        let val: Value = v.clone().try_into().map_err(|_| ModelErrorKind::InvalidValue {
-            what: format!("value of constraint '{id}'"),
-            value: v.to_string(),
-        })?;
+        let val: Value = v
+            .clone()
+            .try_into()
+            .map_err(|_| ModelErrorKind::InvalidValue {
+                what: format!("value of constraint '{id}'"),
+                value: v.to_string(),
+            })?;
         params.eval(&val)
     };
     if let Some(v) = t.get("value").cloned() {
         let x = eval(&v)?;
-        t.insert("value".into(), toml::Value::Float(if is_angle { x.to_radians() } else { x }));
+        t.insert(
+            "value".into(),
+            toml::Value::Float(if is_angle { x.to_radians() } else { x }),
+        );
     }
     if let Some(toml::Value::Array(a)) = t.get("at").cloned() {
         let xs = a.iter().map(eval).collect::<Result<Vec<f64>, _>>()?;
-        t.insert("at".into(), toml::Value::Array(xs.into_iter().map(toml::Value::Float).collect()));
+        t.insert(
+            "at".into(),
+            toml::Value::Array(xs.into_iter().map(toml::Value::Float).collect()),
+        );
     }
     toml::Value::Table(t)
         .try_into::<sketch::ConstraintSpec>()
@@ -143,20 +226,31 @@ pub fn to_solver_constraint(params: &Params, table: &toml::Table) -> Result<sket
 }
 
 /// Evaluates (and solves, when constrained) a sketch.
-pub fn evaluate_sketch(spec: &SketchSpec, params: &Params) -> Result<EvaluatedSketch, (SketchPart, ModelErrorKind)> {
+pub fn evaluate_sketch(
+    spec: &SketchSpec,
+    params: &Params,
+) -> Result<EvaluatedSketch, (SketchPart, ModelErrorKind)> {
     let plane = plane_frame(params, &spec.plane).map_err(|k| (SketchPart::Whole, k))?;
     let entities = spec
         .entities
         .iter()
-        .map(|e| to_solver_entity(params, e.get_ref()).map_err(|k| (SketchPart::Entity(e.get_ref().id().to_string()), k)))
+        .map(|e| {
+            to_solver_entity(params, e.get_ref())
+                .map_err(|k| (SketchPart::Entity(e.get_ref().id().to_string()), k))
+        })
         .collect::<Result<Vec<_>, _>>()?;
     let constraints = spec
         .constraints
         .iter()
         .enumerate()
-        .map(|(i, c)| to_solver_constraint(params, c.get_ref()).map_err(|k| (SketchPart::Constraint(i), k)))
+        .map(|(i, c)| {
+            to_solver_constraint(params, c.get_ref()).map_err(|k| (SketchPart::Constraint(i), k))
+        })
         .collect::<Result<Vec<_>, _>>()?;
-    let input = sketch::Sketch { entities, constraints };
+    let input = sketch::Sketch {
+        entities,
+        constraints,
+    };
     sketch::validate(&input).map_err(|e| (part_of(&e), ModelErrorKind::Profile(e.to_string())))?;
     let (entities, solution) = if input.constraints.is_empty() {
         (input.entities.clone(), None)
@@ -168,7 +262,13 @@ pub fn evaluate_sketch(spec: &SketchSpec, params: &Params) -> Result<EvaluatedSk
         };
         (ents, Some(sol))
     };
-    Ok(EvaluatedSketch { id: spec.id.clone(), plane, input, entities, solution })
+    Ok(EvaluatedSketch {
+        id: spec.id.clone(),
+        plane,
+        input,
+        entities,
+        solution,
+    })
 }
 
 /// The kernel profile of an evaluated sketch: its one region (outer loop plus holes).
@@ -178,28 +278,56 @@ pub fn evaluate_sketch(spec: &SketchSpec, params: &Params) -> Result<EvaluatedSk
 /// naming the sketch's entities as `sketch.entity`.
 pub fn build_profile(sk: &EvaluatedSketch) -> Result<Profile, ModelErrorKind> {
     if let Some(Err(e)) = &sk.solution {
-        return Err(ModelErrorKind::Profile(format!("sketch '{}' does not solve: {e}", sk.id)));
+        return Err(ModelErrorKind::Profile(format!(
+            "sketch '{}' does not solve: {e}",
+            sk.id
+        )));
     }
-    let q = |ids: &[String]| ids.iter().map(|i| format!("{}.{i}", sk.id)).collect::<Vec<_>>().join(", ");
-    let opts = sketch::ProfileOptions { join_tolerance: JOIN_TOLERANCE };
+    let q = |ids: &[String]| {
+        ids.iter()
+            .map(|i| format!("{}.{i}", sk.id))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let opts = sketch::ProfileOptions {
+        join_tolerance: JOIN_TOLERANCE,
+    };
     let prof = sketch::profile(&sk.entities, &opts).map_err(|e| {
         ModelErrorKind::Profile(match e {
-            ProfileError::Open { entities } => format!("open profile in sketch '{}': free ends on {}", sk.id, q(&entities)),
+            ProfileError::Open { entities } => format!(
+                "open profile in sketch '{}': free ends on {}",
+                sk.id,
+                q(&entities)
+            ),
             ProfileError::Branching { entities } => {
-                format!("sketch '{}' branches: more than two curves meet at one point: {}", sk.id, q(&entities))
+                format!(
+                    "sketch '{}' branches: more than two curves meet at one point: {}",
+                    sk.id,
+                    q(&entities)
+                )
             }
             ProfileError::SelfIntersection { a, b } => {
-                format!("sketch '{}' intersects itself: {} crosses {}", sk.id, q(&[a]), q(&[b]))
+                format!(
+                    "sketch '{}' intersects itself: {} crosses {}",
+                    sk.id,
+                    q(&[a]),
+                    q(&[b])
+                )
             }
             other => format!("sketch '{}': {other}", sk.id),
         })
     })?;
     let mut regions = prof.regions.into_iter();
-    let region = regions
-        .next()
-        .ok_or_else(|| ModelErrorKind::Profile(format!("sketch '{}' has no closed profile", sk.id)))?;
+    let region = regions.next().ok_or_else(|| {
+        ModelErrorKind::Profile(format!("sketch '{}' has no closed profile", sk.id))
+    })?;
     if let Some(other) = regions.next() {
-        let first = |l: &sketch::ProfileLoop| l.edges.first().map(|e| format!("{}.{}", sk.id, e.entity)).unwrap_or_default();
+        let first = |l: &sketch::ProfileLoop| {
+            l.edges
+                .first()
+                .map(|e| format!("{}.{}", sk.id, e.entity))
+                .unwrap_or_default()
+        };
         return Err(ModelErrorKind::Profile(format!(
             "sketch '{}' has separate regions (through {} and through {}); a feature takes one region",
             sk.id,
@@ -212,7 +340,11 @@ pub fn build_profile(sk: &EvaluatedSketch) -> Result<Profile, ModelErrorKind> {
             .edges
             .iter()
             // The sketch crate's edges already run in loop direction.
-            .map(|e| ProfileSegment { source: format!("{}.{}", sk.id, e.entity), curve: e.curve.clone(), range: e.range })
+            .map(|e| ProfileSegment {
+                source: format!("{}.{}", sk.id, e.entity),
+                curve: e.curve.clone(),
+                range: e.range,
+            })
             .collect(),
     };
     Ok(Profile {
@@ -241,7 +373,11 @@ fn part_of(e: &sketch::SketchError) -> SketchPart {
 pub fn part_offset(sk: &toml::Spanned<SketchSpec>, part: &SketchPart) -> usize {
     let spec = sk.get_ref();
     match part {
-        SketchPart::Entity(id) => spec.entities.iter().find(|e| e.get_ref().id() == id).map(|e| e.span().start),
+        SketchPart::Entity(id) => spec
+            .entities
+            .iter()
+            .find(|e| e.get_ref().id() == id)
+            .map(|e| e.span().start),
         SketchPart::Constraint(i) => spec.constraints.get(*i).map(|c| c.span().start),
         SketchPart::Whole => None,
     }
@@ -250,8 +386,11 @@ pub fn part_offset(sk: &toml::Spanned<SketchSpec>, part: &SketchPart) -> usize {
 
 /// The start and end of a line entity (for a revolve axis given by entity id).
 pub fn line_of(sk: &EvaluatedSketch, id: &str) -> Option<(DVec2, DVec2)> {
-    sk.entities.iter().find(|e| e.id == id).and_then(|e| match &e.geometry {
-        Geometry::Line { start, end } => Some((DVec2::from(*start), DVec2::from(*end))),
-        _ => None,
-    })
+    sk.entities
+        .iter()
+        .find(|e| e.id == id)
+        .and_then(|e| match &e.geometry {
+            Geometry::Line { start, end } => Some((DVec2::from(*start), DVec2::from(*end))),
+            _ => None,
+        })
 }

@@ -46,18 +46,39 @@ impl Body {
         self.topo.add_vertex()
     }
 
-    pub fn add_edge(&mut self, curve: Curve, range: Interval, start: VertexId, end: VertexId, tol: f64) -> EdgeId {
-        self.edges.push(EdgeGeom { curve: Some(curve), range, tol });
+    pub fn add_edge(
+        &mut self,
+        curve: Curve,
+        range: Interval,
+        start: VertexId,
+        end: VertexId,
+        tol: f64,
+    ) -> EdgeId {
+        self.edges.push(EdgeGeom {
+            curve: Some(curve),
+            range,
+            tol,
+        });
         self.topo.add_edge(start, end, false)
     }
 
     /// A degenerate edge at vertex `v` (a pole), whose pcurves span `range`.
     pub fn add_degenerate_edge(&mut self, v: VertexId, range: Interval, tol: f64) -> EdgeId {
-        self.edges.push(EdgeGeom { curve: None, range, tol });
+        self.edges.push(EdgeGeom {
+            curve: None,
+            range,
+            tol,
+        });
         self.topo.add_edge(v, v, true)
     }
 
-    pub fn add_face(&mut self, shell: ShellId, surface: Surface, reversed: bool, name: FaceName) -> FaceId {
+    pub fn add_face(
+        &mut self,
+        shell: ShellId,
+        surface: Surface,
+        reversed: bool,
+        name: FaceName,
+    ) -> FaceId {
         self.surfaces.push(surface);
         self.names.faces.push(name);
         self.topo.add_face(shell, reversed)

@@ -46,7 +46,7 @@ fn interior_extremes(body: &Body, f: FaceId) -> Vec<DVec3> {
         }
         Surface::Torus(t) => {
             for k in 0..3 {
-                let l = t.frame.to_local(t.frame.origin + DVec3::AXES[k]) ;
+                let l = t.frame.to_local(t.frame.origin + DVec3::AXES[k]);
                 let (a, bb, c) = (l.x, l.y, l.z);
                 let rho = a.hypot(bb);
                 let u0 = bb.atan2(a);
@@ -71,7 +71,11 @@ fn interior_extremes(body: &Body, f: FaceId) -> Vec<DVec3> {
                         let g = |v: f64| s.point(u0 + du, v)[k];
                         const N: usize = 64;
                         for i in 1..N {
-                            let (v0, v1, v2) = (dom.lerp((i - 1) as f64 / N as f64), dom.lerp(i as f64 / N as f64), dom.lerp((i + 1) as f64 / N as f64));
+                            let (v0, v1, v2) = (
+                                dom.lerp((i - 1) as f64 / N as f64),
+                                dom.lerp(i as f64 / N as f64),
+                                dom.lerp((i + 1) as f64 / N as f64),
+                            );
                             let (g0, g1, g2) = (g(v0), g(v1), g(v2));
                             if (g1 >= g0 && g1 >= g2) || (g1 <= g0 && g1 <= g2) {
                                 let v = refine_extreme(&g, v0, v2, g1 >= g0);
@@ -143,7 +147,11 @@ pub(crate) fn face_uv_polygons(body: &Body, f: FaceId) -> Vec<Vec<DVec2>> {
                 let pc = body.pcurve(c);
                 for i in 0..SAMPLES_PER_PCURVE {
                     let s = i as f64 / SAMPLES_PER_PCURVE as f64;
-                    let t = if ce.reversed { r.lerp(1.0 - s) } else { r.lerp(s) };
+                    let t = if ce.reversed {
+                        r.lerp(1.0 - s)
+                    } else {
+                        r.lerp(s)
+                    };
                     poly.push(pc.point(t));
                 }
             }

@@ -47,8 +47,12 @@ pub fn catalogue() -> Result<Vec<Fixture>, crate::KernelError> {
     });
 
     let (r, h) = (4.0, 12.0);
-    let frame = Frame::from_z_x(DVec3::new(1.0, -2.0, 0.5), DVec3::new(1.0, 1.0, 2.0), DVec3::X)
-        .ok_or_else(|| crate::KernelError::Internal("fixture frame".into()))?;
+    let frame = Frame::from_z_x(
+        DVec3::new(1.0, -2.0, 0.5),
+        DVec3::new(1.0, 1.0, 2.0),
+        DVec3::X,
+    )
+    .ok_or_else(|| crate::KernelError::Internal("fixture frame".into()))?;
     out.push(Fixture {
         name: "cylinder_tilted",
         body: ops::make_cylinder("cyl1", frame, r, h, &tol)?.0,
@@ -69,20 +73,30 @@ pub fn catalogue() -> Result<Vec<Fixture>, crate::KernelError> {
 /// sketch plane, an extruded ellipse, a symmetric extrusion of an arc-bounded (rounded
 /// rectangle) profile, and a mirrored box. Exact values from area/perimeter/centroid formulas.
 fn extrude_fixtures(tol: &Tolerance, out: &mut Vec<Fixture>) -> Result<(), crate::KernelError> {
-    use crate::geom::{Curve2, Interval};
     use crate::geom::Plane;
+    use crate::geom::{Curve2, Interval};
     use crate::ops::{Extent, Profile, ProfileLoop, ProfileSegment};
     use glam::DVec2;
 
     let bad_frame = || crate::KernelError::Internal("fixture frame".into());
-    let seg = |src: &str, curve: Curve2, lo: f64, hi: f64| ProfileSegment { source: src.into(), curve, range: Interval::new(lo, hi) };
+    let seg = |src: &str, curve: Curve2, lo: f64, hi: f64| ProfileSegment {
+        source: src.into(),
+        curve,
+        range: Interval::new(lo, hi),
+    };
     let line = |src: &str, a: DVec2, b: DVec2| seg(src, Curve2::line(a, b - a), 0.0, 1.0);
-    let arc = |src: &str, c: DVec2, r: f64, a0: f64, a1: f64| seg(src, Curve2::circle_ccw(c, r), a0, a1);
+    let arc =
+        |src: &str, c: DVec2, r: f64, a0: f64, a1: f64| seg(src, Curve2::circle_ccw(c, r), a0, a1);
 
     // Plate W x H x T with holes of radius r at (10, 10), (10, 30) and a slot (centres (25, 20)
     // and (25 + L, 20), radius rs), on a tilted plane.
     let (w, h, t, r, l, rs) = (60.0, 40.0, 8.0, 3.0, 15.0, 4.0);
-    let plane = Frame::from_z_x(DVec3::new(5.0, -3.0, 2.0), DVec3::new(0.2, -0.3, 1.0), DVec3::X).ok_or_else(bad_frame)?;
+    let plane = Frame::from_z_x(
+        DVec3::new(5.0, -3.0, 2.0),
+        DVec3::new(0.2, -0.3, 1.0),
+        DVec3::X,
+    )
+    .ok_or_else(bad_frame)?;
     let v = DVec2::new;
     let outer = ProfileLoop {
         segments: vec![
@@ -92,7 +106,9 @@ fn extrude_fixtures(tol: &Tolerance, out: &mut Vec<Fixture>) -> Result<(), crate
             line("sk1.l4", v(0.0, h), v(0.0, 0.0)),
         ],
     };
-    let hole = |src: &str, c: DVec2| ProfileLoop { segments: vec![arc(src, c, r, 0.0, 2.0 * PI)] };
+    let hole = |src: &str, c: DVec2| ProfileLoop {
+        segments: vec![arc(src, c, r, 0.0, 2.0 * PI)],
+    };
     let (s0, s1) = (v(25.0, 20.0), v(25.0 + l, 20.0));
     let slot = ProfileLoop {
         segments: vec![
@@ -103,17 +119,27 @@ fn extrude_fixtures(tol: &Tolerance, out: &mut Vec<Fixture>) -> Result<(), crate
         ],
     };
     let (c1, c2) = (v(10.0, 10.0), v(10.0, 30.0));
-    let profile = Profile { id: "sk1".into(), plane, outer, holes: vec![hole("sk1.c1", c1), hole("sk1.c2", c2), slot] };
+    let profile = Profile {
+        id: "sk1".into(),
+        plane,
+        outer,
+        holes: vec![hole("sk1.c1", c1), hole("sk1.c2", c2), slot],
+    };
     let a_rect = w * h;
     let a_hole = PI * r * r;
     let a_slot = 2.0 * rs * l + PI * rs * rs;
     let area2d = a_rect - 2.0 * a_hole - a_slot;
-    let cen2d = (v(w / 2.0, h / 2.0) * a_rect - (c1 + c2) * a_hole - (s0 + s1) * 0.5 * a_slot) / area2d;
+    let cen2d =
+        (v(w / 2.0, h / 2.0) * a_rect - (c1 + c2) * a_hole - (s0 + s1) * 0.5 * a_slot) / area2d;
     let perimeter = 2.0 * (w + h) + 2.0 * 2.0 * PI * r + 2.0 * l + 2.0 * PI * rs;
     out.push(Fixture {
         name: "plate_holes_slot",
         body: ops::extrude("pad1", &profile, Extent::Distance(t), tol)?.0,
-        exact: Exact { volume: area2d * t, area: 2.0 * area2d + perimeter * t, centroid: plane.to_world(cen2d.x, cen2d.y, 0.5 * t) },
+        exact: Exact {
+            volume: area2d * t,
+            area: 2.0 * area2d + perimeter * t,
+            centroid: plane.to_world(cen2d.x, cen2d.y, 0.5 * t),
+        },
     });
 
     // An ellipse (semi-axes a, b, rotated axes) extruded by hz. Perimeter by the Gauss-Kummer
@@ -122,8 +148,26 @@ fn extrude_fixtures(tol: &Tolerance, out: &mut Vec<Fixture>) -> Result<(), crate
     let (ea, eb, hz) = (5.0, 2.0, 7.0);
     let centre = v(1.0, 2.0);
     let ex = v(0.6, 0.8);
-    let ellipse = seg("sk2.e1", Curve2::Ellipse { center: centre, x: ex, y: ex.perp(), major: ea, minor: eb }, 0.0, 2.0 * PI);
-    let profile = Profile { id: "sk2".into(), plane: Frame::WORLD, outer: ProfileLoop { segments: vec![ellipse] }, holes: vec![] };
+    let ellipse = seg(
+        "sk2.e1",
+        Curve2::Ellipse {
+            center: centre,
+            x: ex,
+            y: ex.perp(),
+            major: ea,
+            minor: eb,
+        },
+        0.0,
+        2.0 * PI,
+    );
+    let profile = Profile {
+        id: "sk2".into(),
+        plane: Frame::WORLD,
+        outer: ProfileLoop {
+            segments: vec![ellipse],
+        },
+        holes: vec![],
+    };
     let q = ((ea - eb) / (ea + eb)).powi(2);
     let (mut sum, mut coef, mut qn) = (1.0, 1.0, 1.0);
     for n in 1..60 {
@@ -157,21 +201,38 @@ fn extrude_fixtures(tol: &Tolerance, out: &mut Vec<Fixture>) -> Result<(), crate
             arc("sk3.a4", k(rc, rc), rc, PI, 1.5 * PI),
         ],
     };
-    let plane3 = Frame::from_z_x(DVec3::new(-2.0, 1.0, 4.0), DVec3::new(1.0, 0.5, 0.0), DVec3::Z).ok_or_else(bad_frame)?;
-    let profile = Profile { id: "sk3".into(), plane: plane3, outer: rounded, holes: vec![] };
+    let plane3 = Frame::from_z_x(
+        DVec3::new(-2.0, 1.0, 4.0),
+        DVec3::new(1.0, 0.5, 0.0),
+        DVec3::Z,
+    )
+    .ok_or_else(bad_frame)?;
+    let profile = Profile {
+        id: "sk3".into(),
+        plane: plane3,
+        outer: rounded,
+        holes: vec![],
+    };
     let a3 = rw * rh - (4.0 - PI) * rc * rc;
     let p3 = 2.0 * (rw + rh) - 8.0 * rc + 2.0 * PI * rc;
     out.push(Fixture {
         name: "rounded_rect_symmetric",
         body: ops::extrude("pad3", &profile, Extent::Symmetric(total), tol)?.0,
-        exact: Exact { volume: a3 * total, area: 2.0 * a3 + p3 * total, centroid: plane3.to_world(rw / 2.0, rh / 2.0, 0.0) },
+        exact: Exact {
+            volume: a3 * total,
+            area: 2.0 * a3 + p3 * total,
+            centroid: plane3.to_world(rw / 2.0, rh / 2.0, 0.0),
+        },
     });
 
     // A box mirrored in a slanted plane.
     let (bx, by, bz) = (3.0, 4.0, 5.0);
     let corner = DVec3::new(1.0, 2.0, 3.0);
     let (boxb, _) = ops::make_box("box2", corner, DVec3::new(bx, by, bz), tol)?;
-    let mplane = Plane { frame: Frame::from_z(DVec3::new(0.5, 0.0, 0.0), DVec3::new(1.0, 1.0, 0.0)).ok_or_else(bad_frame)? };
+    let mplane = Plane {
+        frame: Frame::from_z(DVec3::new(0.5, 0.0, 0.0), DVec3::new(1.0, 1.0, 0.0))
+            .ok_or_else(bad_frame)?,
+    };
     let n = mplane.frame.z;
     let c = corner + 0.5 * DVec3::new(bx, by, bz);
     out.push(Fixture {
@@ -212,10 +273,18 @@ fn pappus_polygon(g: &Frame, pts: &[(f64, f64)], a: f64) -> Exact {
     let local = if full {
         DVec3::new(0.0, 0.0, i_rho_h * a / volume)
     } else {
-        DVec3::new(i_rho2 * a.sin() / volume, i_rho2 * (1.0 - a.cos()) / volume, i_rho_h * a / volume)
+        DVec3::new(
+            i_rho2 * a.sin() / volume,
+            i_rho2 * (1.0 - a.cos()) / volume,
+            i_rho_h * a / volume,
+        )
     };
     let caps = if full { 0.0 } else { 2.0 * area };
-    Exact { volume, area: lateral + caps, centroid: g.to_world(local.x, local.y, local.z) }
+    Exact {
+        volume,
+        area: lateral + caps,
+        centroid: g.to_world(local.x, local.y, local.z),
+    }
 }
 
 /// A counter-clockwise polygon in the meridian half-plane of `g` as a profile on the plane
@@ -229,11 +298,25 @@ fn meridian_polygon(id: &str, g: &Frame, pts: &[(f64, f64)]) -> crate::ops::Prof
         .map(|i| {
             let a = DVec2::new(pts[i].0, pts[i].1);
             let b = DVec2::new(pts[(i + 1) % n].0, pts[(i + 1) % n].1);
-            ProfileSegment { source: format!("{id}.l{}", i + 1), curve: Curve2::line(a, b - a), range: Interval::new(0.0, 1.0) }
+            ProfileSegment {
+                source: format!("{id}.l{}", i + 1),
+                curve: Curve2::line(a, b - a),
+                range: Interval::new(0.0, 1.0),
+            }
         })
         .collect();
-    let plane = Frame { origin: g.origin, x: g.x, y: g.z, z: g.x.cross(g.z) };
-    Profile { id: id.into(), plane, outer: ProfileLoop { segments }, holes: vec![] }
+    let plane = Frame {
+        origin: g.origin,
+        x: g.x,
+        y: g.z,
+        z: g.x.cross(g.z),
+    };
+    Profile {
+        id: id.into(),
+        plane,
+        outer: ProfileLoop { segments },
+        holes: vec![],
+    }
 }
 
 /// Cone frustum, cone with apex, sphere, torus (closed forms), a 120-degree revolve of a
@@ -242,8 +325,12 @@ fn meridian_polygon(id: &str, g: &Frame, pts: &[(f64, f64)]) -> crate::ops::Prof
 fn revolve_fixtures(tol: &Tolerance, out: &mut Vec<Fixture>) -> Result<(), crate::KernelError> {
     use crate::ops::{Angle, Axis};
     let bad_frame = || crate::KernelError::Internal("fixture frame".into());
-    let tilted = Frame::from_z_x(DVec3::new(-3.0, 1.0, 2.0), DVec3::new(0.2, -1.0, 0.6), DVec3::new(1.0, 0.3, 0.0))
-        .ok_or_else(bad_frame)?;
+    let tilted = Frame::from_z_x(
+        DVec3::new(-3.0, 1.0, 2.0),
+        DVec3::new(0.2, -1.0, 0.6),
+        DVec3::new(1.0, 0.3, 0.0),
+    )
+    .ok_or_else(bad_frame)?;
 
     let (r1, r2, h): (f64, f64, f64) = (5.0, 2.0, 7.0);
     let slant = (h * h + (r1 - r2) * (r1 - r2)).sqrt();
@@ -270,11 +357,18 @@ fn revolve_fixtures(tol: &Tolerance, out: &mut Vec<Fixture>) -> Result<(), crate
     });
 
     let r = 4.25;
-    let centre = Frame { origin: DVec3::new(2.0, -1.0, 3.0), ..Frame::WORLD };
+    let centre = Frame {
+        origin: DVec3::new(2.0, -1.0, 3.0),
+        ..Frame::WORLD
+    };
     out.push(Fixture {
         name: "sphere",
         body: ops::make_sphere("sph1", centre, r, tol)?.0,
-        exact: Exact { volume: 4.0 / 3.0 * PI * r * r * r, area: 4.0 * PI * r * r, centroid: centre.origin },
+        exact: Exact {
+            volume: 4.0 / 3.0 * PI * r * r * r,
+            area: 4.0 * PI * r * r,
+            centroid: centre.origin,
+        },
     });
 
     let (big, small) = (7.0, 2.0);
@@ -290,13 +384,26 @@ fn revolve_fixtures(tol: &Tolerance, out: &mut Vec<Fixture>) -> Result<(), crate
 
     // A rectangle [2, 5] x [1, 4] revolved by 120 degrees about the world z axis through
     // (1, 2, -3).
-    let g = Frame { origin: DVec3::new(1.0, 2.0, -3.0), ..Frame::WORLD };
+    let g = Frame {
+        origin: DVec3::new(1.0, 2.0, -3.0),
+        ..Frame::WORLD
+    };
     let rect = [(2.0, 1.0), (5.0, 1.0), (5.0, 4.0), (2.0, 4.0)];
     let a = 120f64.to_radians();
     let profile = meridian_polygon("sk_rev1", &g, &rect);
     out.push(Fixture {
         name: "revolve_rect_120",
-        body: ops::revolve("rev1", &profile, Axis { origin: g.origin, dir: g.z }, Angle::Partial(a), tol)?.0,
+        body: ops::revolve(
+            "rev1",
+            &profile,
+            Axis {
+                origin: g.origin,
+                dir: g.z,
+            },
+            Angle::Partial(a),
+            tol,
+        )?
+        .0,
         exact: pappus_polygon(&g, &rect, a),
     });
 
@@ -316,7 +423,17 @@ fn revolve_fixtures(tol: &Tolerance, out: &mut Vec<Fixture>) -> Result<(), crate
     let profile = meridian_polygon("sk_rev2", &tilted, &flange);
     out.push(Fixture {
         name: "revolve_flange",
-        body: ops::revolve("rev2", &profile, Axis { origin: tilted.origin, dir: tilted.z }, Angle::Full, tol)?.0,
+        body: ops::revolve(
+            "rev2",
+            &profile,
+            Axis {
+                origin: tilted.origin,
+                dir: tilted.z,
+            },
+            Angle::Full,
+            tol,
+        )?
+        .0,
         exact: pappus_polygon(&tilted, &flange, std::f64::consts::TAU),
     });
     Ok(())

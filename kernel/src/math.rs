@@ -16,7 +16,12 @@ pub struct Frame {
 
 impl Frame {
     /// The world frame.
-    pub const WORLD: Frame = Frame { origin: DVec3::ZERO, x: DVec3::X, y: DVec3::Y, z: DVec3::Z };
+    pub const WORLD: Frame = Frame {
+        origin: DVec3::ZERO,
+        x: DVec3::X,
+        y: DVec3::Y,
+        z: DVec3::Z,
+    };
 
     /// A frame from an origin, a normal (`z`) and a reference direction (projected to be
     /// perpendicular to `z` to give `x`). Returns `None` when either is degenerate or they are
@@ -54,7 +59,12 @@ impl Frame {
         let origin = t.transform_point3(self.origin);
         let x = t.transform_vector3(self.x).normalize();
         let y = t.transform_vector3(self.y).normalize();
-        Frame { origin, x, y, z: x.cross(y) }
+        Frame {
+            origin,
+            x,
+            y,
+            z: x.cross(y),
+        }
     }
 
     /// The frame moved by `t` keeping the images of `x` and `z` and recomputing `y = z × x`.
@@ -64,7 +74,12 @@ impl Frame {
         let origin = t.transform_point3(self.origin);
         let x = t.transform_vector3(self.x).normalize();
         let z = t.transform_vector3(self.z).normalize();
-        Frame { origin, x, y: z.cross(x), z }
+        Frame {
+            origin,
+            x,
+            y: z.cross(x),
+            z,
+        }
     }
 }
 

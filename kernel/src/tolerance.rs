@@ -11,7 +11,10 @@ pub struct Tolerance {
 
 impl Default for Tolerance {
     fn default() -> Self {
-        Tolerance { linear: 1e-7, angular: 1e-12 }
+        Tolerance {
+            linear: 1e-7,
+            angular: 1e-12,
+        }
     }
 }
 

@@ -14,9 +14,20 @@ use kernel::ops::{extrude, extrude_along, Extent, ProfileLoop};
 use kernel::KernelError;
 
 fn face<'a>(b: &'a kernel::Body, name: &str) -> (kernel::topo::FaceId, &'a Surface) {
-    let f = b.topo.face_ids().find(|&f| b.face_name(f).to_string() == name).unwrap_or_else(|| {
-        panic!("no face {name}; faces: {:?}", b.names.faces.iter().map(|n| n.to_string()).collect::<Vec<_>>())
-    });
+    let f = b
+        .topo
+        .face_ids()
+        .find(|&f| b.face_name(f).to_string() == name)
+        .unwrap_or_else(|| {
+            panic!(
+                "no face {name}; faces: {:?}",
+                b.names
+                    .faces
+                    .iter()
+                    .map(|n| n.to_string())
+                    .collect::<Vec<_>>()
+            )
+        });
     (f, b.surface(f))
 }
 
@@ -25,7 +36,10 @@ fn rectangle_box_counts_names_volume() {
     let (w, h, d) = (20.0, 10.0, 5.0);
     let p = profile(rect_loop("sk", 0.0, 0.0, w, h), vec![]);
     let (b, hist) = extrude("pad1", &p, Extent::Distance(d), &tol()).unwrap();
-    assert_eq!((b.face_count(), b.edge_count(), b.vertex_count()), (6, 12, 8));
+    assert_eq!(
+        (b.face_count(), b.edge_count(), b.vertex_count()),
+        (6, 12, 8)
+    );
     assert_valid(&b, 0);
     let (faces, edges, _) = name_set(&b);
     assert_eq!(
@@ -45,13 +59,20 @@ fn rectangle_box_counts_names_volume() {
     let (_, s) = face(&b, "pad1.cap_start");
     assert!(matches!(s, Surface::Plane(pl) if pl.frame.origin.z == 0.0 && pl.frame.z == -DVec3::Z));
     let (_, s) = face(&b, "pad1.cap_end");
-    assert!(matches!(s, Surface::Plane(pl) if (pl.frame.origin.z - d).abs() < 1e-15 && pl.frame.z == DVec3::Z));
+    assert!(
+        matches!(s, Surface::Plane(pl) if (pl.frame.origin.z - d).abs() < 1e-15 && pl.frame.z == DVec3::Z)
+    );
     let (_, s) = face(&b, "pad1.side(sk.l1)");
     assert!(matches!(s, Surface::Plane(pl) if pl.frame.z.distance(-DVec3::Y) < 1e-15));
     let m = props(&b);
     assert_rel(m.volume, w * h * d, 1e-9, "volume");
     assert_rel(m.area, 2.0 * (w * h + w * d + h * d), 1e-9, "area");
-    assert_point(m.centroid, DVec3::new(w / 2.0, h / 2.0, d / 2.0), 1e-9 * w, "centroid");
+    assert_point(
+        m.centroid,
+        DVec3::new(w / 2.0, h / 2.0, d / 2.0),
+        1e-9 * w,
+        "centroid",
+    );
     // History: side faces generated from their sketch entity.
     let from_l3 = hist.entries.iter().any(|e| matches!(e,
         Evolution::Generated { from: Some(f), to: EntityName::Face(n) } if f == "sk.l3" && n.to_string() == "pad1.side(sk.l3)"));
@@ -75,15 +96,29 @@ fn extents_place_the_caps() {
     let cases = [
         (Extent::Distance(-4.0), -4.0, 0.0, 0.0),
         (Extent::Symmetric(4.0), -2.0, 2.0, -2.0),
-        (Extent::TwoSided { forward: 3.0, backward: 1.0 }, -1.0, 3.0, -1.0),
+        (
+            Extent::TwoSided {
+                forward: 3.0,
+                backward: 1.0,
+            },
+            -1.0,
+            3.0,
+            -1.0,
+        ),
     ];
     for (ext, zlo, zhi, zstart) in cases {
         let (b, _) = extrude("e", &p, ext, &tol()).unwrap();
         assert_valid(&b, 0);
         let bb = b.bbox();
-        assert!((bb.min.z - zlo).abs() < 1e-12 && (bb.max.z - zhi).abs() < 1e-12, "{ext:?}: {bb:?}");
+        assert!(
+            (bb.min.z - zlo).abs() < 1e-12 && (bb.max.z - zhi).abs() < 1e-12,
+            "{ext:?}: {bb:?}"
+        );
         let (_, s) = face(&b, "e.cap_start");
-        assert!(matches!(s, Surface::Plane(pl) if (pl.frame.origin.z - zstart).abs() < 1e-12), "{ext:?}");
+        assert!(
+            matches!(s, Surface::Plane(pl) if (pl.frame.origin.z - zstart).abs() < 1e-12),
+            "{ext:?}"
+        );
         assert_rel(props(&b).volume, 6.0 * (zhi - zlo), 1e-9, "volume");
     }
 }
@@ -109,10 +144,18 @@ fn plate_with_holes_and_slot() {
     let t = 8.0;
     let (b, _) = extrude("pad1", &p, Extent::Distance(t), &tol()).unwrap();
     // 4 + 1 + 1 + 4 segments: faces n + 2, edges 3n, vertices 2n.
-    assert_eq!((b.face_count(), b.edge_count(), b.vertex_count()), (12, 30, 20));
+    assert_eq!(
+        (b.face_count(), b.edge_count(), b.vertex_count()),
+        (12, 30, 20)
+    );
     assert_valid(&b, 3);
     // Holes are reversed cylinders (material outside); the slot's arcs too.
-    for n in ["pad1.side(sk.c1)", "pad1.side(sk.c2)", "pad1.side(sk.s.a1)", "pad1.side(sk.s.a2)"] {
+    for n in [
+        "pad1.side(sk.c1)",
+        "pad1.side(sk.c2)",
+        "pad1.side(sk.s.a1)",
+        "pad1.side(sk.s.a2)",
+    ] {
         let (f, s) = face(&b, n);
         assert!(matches!(s, Surface::Cylinder(_)), "{n}");
         assert!(b.topo.face(f).reversed, "{n} should be reversed");
@@ -126,7 +169,10 @@ fn slot_outer_is_two_planes_two_cylinders() {
     let (r, len, h) = (3.0, 10.0, 2.5);
     let p = profile(slot_loop("sk", (0.0, 0.0), len, r), vec![]);
     let (b, _) = extrude("pad1", &p, Extent::Distance(h), &tol()).unwrap();
-    assert_eq!((b.face_count(), b.edge_count(), b.vertex_count()), (6, 12, 8));
+    assert_eq!(
+        (b.face_count(), b.edge_count(), b.vertex_count()),
+        (6, 12, 8)
+    );
     assert_valid(&b, 0);
     for n in ["pad1.side(sk.a1)", "pad1.side(sk.a2)"] {
         let (f, s) = face(&b, n);
@@ -136,8 +182,18 @@ fn slot_outer_is_two_planes_two_cylinders() {
     let m = props(&b);
     let area = 2.0 * r * len + PI * r * r;
     assert_rel(m.volume, area * h, 1e-9, "volume");
-    assert_rel(m.area, 2.0 * area + (2.0 * len + 2.0 * PI * r) * h, 1e-9, "area");
-    assert_point(m.centroid, DVec3::new(len / 2.0, 0.0, h / 2.0), 1e-9 * len, "centroid");
+    assert_rel(
+        m.area,
+        2.0 * area + (2.0 * len + 2.0 * PI * r) * h,
+        1e-9,
+        "area",
+    );
+    assert_point(
+        m.centroid,
+        DVec3::new(len / 2.0, 0.0, h / 2.0),
+        1e-9 * len,
+        "centroid",
+    );
 }
 
 #[test]
@@ -158,7 +214,12 @@ fn concave_arc_notch_is_a_reversed_cylinder() {
     assert_valid(&b, 0);
     let (f, s) = face(&b, "pad1.side(sk.a1)");
     assert!(matches!(s, Surface::Cylinder(_)) && b.topo.face(f).reversed);
-    assert_rel(props(&b).volume, (60.0 - 0.5 * PI * r * r) * 1.5, 1e-9, "volume");
+    assert_rel(
+        props(&b).volume,
+        (60.0 - 0.5 * PI * r * r) * 1.5,
+        1e-9,
+        "volume",
+    );
 }
 
 #[test]
@@ -177,7 +238,10 @@ fn ellipse_extrudes_to_an_extrusion_surface() {
     };
     let p = profile(ProfileLoop { segments: vec![e] }, vec![]);
     let (b, _) = extrude("pad1", &p, Extent::Symmetric(h), &tol()).unwrap();
-    assert_eq!((b.face_count(), b.edge_count(), b.vertex_count()), (3, 3, 2));
+    assert_eq!(
+        (b.face_count(), b.edge_count(), b.vertex_count()),
+        (3, 3, 2)
+    );
     assert_valid(&b, 0);
     let (f, s) = face(&b, "pad1.side(sk.e1)");
     assert!(matches!(s, Surface::Extrusion(_)) && !b.topo.face(f).reversed);
@@ -201,7 +265,12 @@ fn bspline_edges_polynomial_and_rational() {
     assert_valid(&b, 0);
     let (_, s) = face(&b, "pad1.side(sk.b1)");
     assert!(matches!(s, Surface::Extrusion(_)));
-    assert_rel(props(&b).volume, (50.0 + 2.0 / 3.0 * 10.0 * 2.5) * 2.0, 1e-9, "parabola volume");
+    assert_rel(
+        props(&b).volume,
+        (50.0 + 2.0 / 3.0 * 10.0 * 2.5) * 2.0,
+        1e-9,
+        "parabola volume",
+    );
 
     // A quarter disc bounded by an exact rational arc.
     let r = 4.0;
@@ -214,7 +283,12 @@ fn bspline_edges_polynomial_and_rational() {
     };
     let (b, _) = extrude("pad2", &profile(lp, vec![]), Extent::Distance(3.0), &tol()).unwrap();
     assert_valid(&b, 0);
-    assert_rel(props(&b).volume, 0.25 * PI * r * r * 3.0, 1e-9, "quarter disc volume");
+    assert_rel(
+        props(&b).volume,
+        0.25 * PI * r * r * 3.0,
+        1e-9,
+        "quarter disc volume",
+    );
 }
 
 #[test]
@@ -228,7 +302,12 @@ fn oblique_extrusion_obeys_cavalieri() {
     // Circles swept obliquely are elliptic cylinders: Extrusion surfaces.
     let (_, s) = face(&b, "pad1.side(sk.c1)");
     assert!(matches!(s, Surface::Extrusion(_)));
-    assert_rel(props(&b).volume, area * dist * dir.z, 1e-9, "oblique volume");
+    assert_rel(
+        props(&b).volume,
+        area * dist * dir.z,
+        1e-9,
+        "oblique volume",
+    );
     // A direction against the normal extrudes to the other side.
     let (b2, _) = extrude_along("pad1", &p, -dir, Extent::Distance(dist), &tol()).unwrap();
     assert_valid(&b2, 3);
@@ -300,14 +379,24 @@ fn bow_tie_self_intersection_names_both_segments() {
 #[test]
 fn curved_self_intersections_are_found() {
     // A hole circle crossing the outer boundary (circle/line, exact).
-    let p = profile(rect_loop("sk", 0.0, 0.0, 10.0, 10.0), vec![circle("sk.c1", (9.0, 5.0), 2.0)]);
-    assert!(matches!(defect(&p), ProfileDefect::SelfIntersection { a, b, .. } if a == "sk.l2" && b == "sk.c1"));
+    let p = profile(
+        rect_loop("sk", 0.0, 0.0, 10.0, 10.0),
+        vec![circle("sk.c1", (9.0, 5.0), 2.0)],
+    );
+    assert!(
+        matches!(defect(&p), ProfileDefect::SelfIntersection { a, b, .. } if a == "sk.l2" && b == "sk.c1")
+    );
     // Two overlapping hole circles (circle/circle, exact).
     let p = profile(
         rect_loop("sk", 0.0, 0.0, 10.0, 10.0),
-        vec![circle("sk.c1", (4.0, 5.0), 2.0), circle("sk.c2", (6.0, 5.0), 2.0)],
+        vec![
+            circle("sk.c1", (4.0, 5.0), 2.0),
+            circle("sk.c2", (6.0, 5.0), 2.0),
+        ],
     );
-    assert!(matches!(defect(&p), ProfileDefect::SelfIntersection { a, b, .. } if a == "sk.c1" && b == "sk.c2"));
+    assert!(
+        matches!(defect(&p), ProfileDefect::SelfIntersection { a, b, .. } if a == "sk.c1" && b == "sk.c2")
+    );
     // A parabolic arch dipping below the floor line (B-spline/line, sampled and refined).
     let lp = ProfileLoop {
         segments: vec![
@@ -361,23 +450,52 @@ fn tangent_joints_are_not_intersections() {
 fn hole_outside_and_nested_holes_are_rejected() {
     let p = profile(
         rect_loop("sk", 0.0, 0.0, 10.0, 10.0),
-        vec![circle("sk.c1", (5.0, 5.0), 1.0), circle("sk.c9", (20.0, 5.0), 1.0)],
+        vec![
+            circle("sk.c1", (5.0, 5.0), 1.0),
+            circle("sk.c9", (20.0, 5.0), 1.0),
+        ],
     );
-    assert_eq!(defect(&p), ProfileDefect::HoleOutside { hole: "sk.c9".into() });
+    assert_eq!(
+        defect(&p),
+        ProfileDefect::HoleOutside {
+            hole: "sk.c9".into()
+        }
+    );
     let p = profile(
         rect_loop("sk", 0.0, 0.0, 10.0, 10.0),
-        vec![circle("sk.c1", (5.0, 5.0), 3.0), circle("sk.c2", (5.0, 5.0), 1.0)],
+        vec![
+            circle("sk.c1", (5.0, 5.0), 3.0),
+            circle("sk.c2", (5.0, 5.0), 1.0),
+        ],
     );
-    assert_eq!(defect(&p), ProfileDefect::NestedHoles { outer: "sk.c1".into(), inner: "sk.c2".into() });
+    assert_eq!(
+        defect(&p),
+        ProfileDefect::NestedHoles {
+            outer: "sk.c1".into(),
+            inner: "sk.c2".into()
+        }
+    );
 }
 
 #[test]
 fn zero_length_segment_and_zero_length_extrude_are_errors() {
     let mut lp = rect_loop("sk", 0.0, 0.0, 4.0, 3.0);
     lp.segments.insert(2, line("sk.l9", (4.0, 3.0), (4.0, 3.0)));
-    assert_eq!(defect(&profile(lp, vec![])), ProfileDefect::ZeroLength { source_id: "sk.l9".into() });
+    assert_eq!(
+        defect(&profile(lp, vec![])),
+        ProfileDefect::ZeroLength {
+            source_id: "sk.l9".into()
+        }
+    );
     let p = profile(rect_loop("sk", 0.0, 0.0, 4.0, 3.0), vec![]);
-    for ext in [Extent::Distance(0.0), Extent::Symmetric(0.0), Extent::TwoSided { forward: 2.0, backward: -2.0 }] {
+    for ext in [
+        Extent::Distance(0.0),
+        Extent::Symmetric(0.0),
+        Extent::TwoSided {
+            forward: 2.0,
+            backward: -2.0,
+        },
+    ] {
         let err = extrude("pad7", &p, ext, &tol()).unwrap_err();
         assert!(
             matches!(&err, KernelError::InvalidParameter { value, .. } if value.contains("pad7")),
@@ -391,34 +509,61 @@ fn zero_length_segment_and_zero_length_extrude_are_errors() {
 #[test]
 fn extrude_fixtures_match_their_closed_forms() {
     let cat = kernel::fixtures::catalogue().unwrap();
-    let genus = [("plate_holes_slot", 3), ("ellipse_extruded", 0), ("rounded_rect_symmetric", 0), ("box_mirrored", 0)];
+    let genus = [
+        ("plate_holes_slot", 3),
+        ("ellipse_extruded", 0),
+        ("rounded_rect_symmetric", 0),
+        ("box_mirrored", 0),
+    ];
     for (name, g) in genus {
-        let fx = cat.iter().find(|f| f.name == name).unwrap_or_else(|| panic!("fixture {name} missing"));
+        let fx = cat
+            .iter()
+            .find(|f| f.name == name)
+            .unwrap_or_else(|| panic!("fixture {name} missing"));
         assert_valid(&fx.body, g);
         let m = props(&fx.body);
         let size = fx.body.bbox().diagonal();
         assert_rel(m.volume, fx.exact.volume, 1e-9, &format!("{name} volume"));
         assert_rel(m.area, fx.exact.area, 1e-9, &format!("{name} area"));
-        assert_point(m.centroid, fx.exact.centroid, 1e-9 * size, &format!("{name} centroid"));
+        assert_point(
+            m.centroid,
+            fx.exact.centroid,
+            1e-9 * size,
+            &format!("{name} centroid"),
+        );
     }
 }
 
 #[test]
 fn tilted_plane_and_two_arc_hole() {
     // A hole made of two semicircles on a sketch plane that is not the world frame.
-    let plane =
-        kernel::math::Frame::from_z_x(DVec3::new(3.0, -1.0, 2.0), DVec3::new(-0.4, 0.7, 0.5), DVec3::Y).unwrap();
+    let plane = kernel::math::Frame::from_z_x(
+        DVec3::new(3.0, -1.0, 2.0),
+        DVec3::new(-0.4, 0.7, 0.5),
+        DVec3::Y,
+    )
+    .unwrap();
     let hole = ProfileLoop {
-        segments: vec![arc_ccw("sk.h1", (4.0, 3.0), 1.5, 0.0, PI), arc_ccw("sk.h2", (4.0, 3.0), 1.5, PI, 2.0 * PI)],
+        segments: vec![
+            arc_ccw("sk.h1", (4.0, 3.0), 1.5, 0.0, PI),
+            arc_ccw("sk.h2", (4.0, 3.0), 1.5, PI, 2.0 * PI),
+        ],
     };
     let mut p = profile(rect_loop("sk", 0.0, 0.0, 8.0, 6.0), vec![hole]);
     p.plane = plane;
     let (b, _) = extrude("pad1", &p, Extent::Distance(2.0), &tol()).unwrap();
-    assert_eq!((b.face_count(), b.edge_count(), b.vertex_count()), (8, 18, 12));
+    assert_eq!(
+        (b.face_count(), b.edge_count(), b.vertex_count()),
+        (8, 18, 12)
+    );
     assert_valid(&b, 1);
     let m = props(&b);
     assert_rel(m.volume, (48.0 - PI * 2.25) * 2.0, 1e-9, "volume");
-    let want = plane.to_world((4.0 * 48.0 - 4.0 * PI * 2.25) / (48.0 - PI * 2.25), 3.0, 1.0);
+    let want = plane.to_world(
+        (4.0 * 48.0 - 4.0 * PI * 2.25) / (48.0 - PI * 2.25),
+        3.0,
+        1.0,
+    );
     assert_point(m.centroid, want, 1e-9 * 10.0, "centroid");
 }
 
@@ -459,14 +604,20 @@ fn spline_and_ellipse_defects() {
         },
         range: kernel::geom::Interval::new(0.0, 2.0 * PI),
     };
-    let p = profile(rect_loop("sk", 0.0, 0.0, 10.0, 10.0), vec![ProfileLoop { segments: vec![e] }]);
+    let p = profile(
+        rect_loop("sk", 0.0, 0.0, 10.0, 10.0),
+        vec![ProfileLoop { segments: vec![e] }],
+    );
     match defect(&p) {
         ProfileDefect::SelfIntersection { a, b, at } => {
             assert_eq!(b, "sk.e1");
             assert!(a == "sk.l2" || a == "sk.l4", "{a}");
             // On x = 0 or x = 10: (x - 5)^2 / 36 + (y - 5)^2 = 1.
             let y = 5.0 + (1.0 - 25.0 / 36.0f64).sqrt();
-            assert!((at.y - y).abs() < 1e-7 || (at.y - (10.0 - y)).abs() < 1e-7, "{at}");
+            assert!(
+                (at.y - y).abs() < 1e-7 || (at.y - (10.0 - y)).abs() < 1e-7,
+                "{at}"
+            );
         }
         d => panic!("wrong defect {d:?}"),
     }
@@ -477,7 +628,10 @@ fn full_circle_outer_is_a_cylinder_with_a_seam() {
     let (r, h) = (2.5, 4.0);
     let p = profile(circle("sk.c1", (1.0, 1.0), r), vec![]);
     let (b, _) = extrude("pad1", &p, Extent::Distance(h), &tol()).unwrap();
-    assert_eq!((b.face_count(), b.edge_count(), b.vertex_count()), (3, 3, 2));
+    assert_eq!(
+        (b.face_count(), b.edge_count(), b.vertex_count()),
+        (3, 3, 2)
+    );
     assert_valid(&b, 0);
     let (f, s) = face(&b, "pad1.side(sk.c1)");
     assert!(matches!(s, Surface::Cylinder(_)) && !b.topo.face(f).reversed);
@@ -495,15 +649,33 @@ fn full_circle_outer_is_a_cylinder_with_a_seam() {
 fn nearly_upright_direction_sweeps_cylinders() {
     // A drift far below the tolerance over the extent counts as along the normal.
     let p = profile(slot_loop("sk", (0.0, 0.0), 10.0, 3.0), vec![]);
-    let (b, _) = extrude_along("pad1", &p, DVec3::new(1e-12, 0.0, 1.0), Extent::Distance(5.0), &tol()).unwrap();
+    let (b, _) = extrude_along(
+        "pad1",
+        &p,
+        DVec3::new(1e-12, 0.0, 1.0),
+        Extent::Distance(5.0),
+        &tol(),
+    )
+    .unwrap();
     assert_valid(&b, 0);
-    assert!(matches!(face(&b, "pad1.side(sk.a1)").1, Surface::Cylinder(_)));
+    assert!(matches!(
+        face(&b, "pad1.side(sk.a1)").1,
+        Surface::Cylinder(_)
+    ));
     // A visible tilt gives an elliptic cylinder (Extrusion) with the Cavalieri volume.
     let dir = DVec3::new(1e-3, 0.0, 1.0);
     let (b, _) = extrude_along("pad1", &p, dir, Extent::Distance(5.0), &tol()).unwrap();
     assert_valid(&b, 0);
-    assert!(matches!(face(&b, "pad1.side(sk.a1)").1, Surface::Extrusion(_)));
-    assert_rel(props(&b).volume, (60.0 + 9.0 * PI) * 5.0 * dir.normalize().z, 1e-9, "volume");
+    assert!(matches!(
+        face(&b, "pad1.side(sk.a1)").1,
+        Surface::Extrusion(_)
+    ));
+    assert_rel(
+        props(&b).volume,
+        (60.0 + 9.0 * PI) * 5.0 * dir.normalize().z,
+        1e-9,
+        "volume",
+    );
 }
 
 /// Shoelace area of a segment chain sampled with `n` points per segment, Richardson
@@ -529,7 +701,15 @@ fn richardson_area(lp: &ProfileLoop, n: usize) -> f64 {
 #[test]
 fn closed_bspline_loop() {
     let v = glam::DVec2::new;
-    let ctrl = vec![v(0.0, 0.0), v(4.0, -2.0), v(8.0, 0.0), v(8.0, 6.0), v(0.0, 6.0), v(-2.0, 3.0), v(0.0, 0.0)];
+    let ctrl = vec![
+        v(0.0, 0.0),
+        v(4.0, -2.0),
+        v(8.0, 0.0),
+        v(8.0, 6.0),
+        v(0.0, 6.0),
+        v(-2.0, 3.0),
+        v(0.0, 0.0),
+    ];
     let seg = kernel::ops::ProfileSegment {
         source: "sk.b1".into(),
         curve: kernel::geom::Curve2::Nurbs(kernel::geom::nurbs::NurbsCurveG {
@@ -540,12 +720,22 @@ fn closed_bspline_loop() {
         }),
         range: kernel::geom::Interval::new(0.0, 4.0),
     };
-    let lp = ProfileLoop { segments: vec![seg] };
+    let lp = ProfileLoop {
+        segments: vec![seg],
+    };
     let area = richardson_area(&lp, 4000);
     let valid = check_profile(&profile(lp.clone(), vec![]), &tol()).unwrap();
-    assert_rel(valid.area(), area, 1e-9, "Green area vs Richardson shoelace");
+    assert_rel(
+        valid.area(),
+        area,
+        1e-9,
+        "Green area vs Richardson shoelace",
+    );
     let (b, _) = extrude("pad1", &profile(lp, vec![]), Extent::Distance(3.0), &tol()).unwrap();
-    assert_eq!((b.face_count(), b.edge_count(), b.vertex_count()), (3, 3, 2));
+    assert_eq!(
+        (b.face_count(), b.edge_count(), b.vertex_count()),
+        (3, 3, 2)
+    );
     assert_valid(&b, 0);
     assert_rel(props(&b).volume, area * 3.0, 1e-9, "volume");
 }
@@ -553,7 +743,10 @@ fn closed_bspline_loop() {
 #[test]
 fn touching_loops_are_rejected() {
     // A hole tangent to the outer boundary (touching at one point) is not a valid region.
-    let p = profile(rect_loop("sk", 0.0, 0.0, 10.0, 10.0), vec![circle("sk.c1", (5.0, 8.0), 2.0)]);
+    let p = profile(
+        rect_loop("sk", 0.0, 0.0, 10.0, 10.0),
+        vec![circle("sk.c1", (5.0, 8.0), 2.0)],
+    );
     match defect(&p) {
         ProfileDefect::SelfIntersection { a, b, at } => {
             assert_eq!((a.as_str(), b.as_str()), ("sk.l3", "sk.c1"));
@@ -564,7 +757,10 @@ fn touching_loops_are_rejected() {
     // Two holes tangent to each other.
     let p = profile(
         rect_loop("sk", 0.0, 0.0, 10.0, 10.0),
-        vec![circle("sk.c1", (3.0, 5.0), 2.0), circle("sk.c2", (7.0, 5.0), 2.0)],
+        vec![
+            circle("sk.c1", (3.0, 5.0), 2.0),
+            circle("sk.c2", (7.0, 5.0), 2.0),
+        ],
     );
     assert!(
         matches!(defect(&p), ProfileDefect::SelfIntersection { a, b, at } if a == "sk.c1" && b == "sk.c2" && at.distance(glam::DVec2::new(5.0, 5.0)) < 1e-9)
@@ -576,10 +772,19 @@ mod laws {
     use proptest::prelude::*;
 
     fn frame(o: (f64, f64, f64), theta: f64, phi: f64, spin: f64) -> kernel::math::Frame {
-        let z = DVec3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos());
+        let z = DVec3::new(
+            theta.sin() * phi.cos(),
+            theta.sin() * phi.sin(),
+            theta.cos(),
+        );
         let x = kernel::math::any_perpendicular(z);
         let y = z.cross(x);
-        kernel::math::Frame::from_z_x(DVec3::new(o.0, o.1, o.2), z, x * spin.cos() + y * spin.sin()).unwrap()
+        kernel::math::Frame::from_z_x(
+            DVec3::new(o.0, o.1, o.2),
+            z,
+            x * spin.cos() + y * spin.sin(),
+        )
+        .unwrap()
     }
 
     proptest! {

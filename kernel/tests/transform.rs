@@ -10,7 +10,9 @@ use glam::{DAffine3, DQuat, DVec3};
 use kernel::geom::{Line, Plane};
 use kernel::math::Frame;
 use kernel::ops::transform::mirror_map;
-use kernel::ops::{extrude, make_box, make_cylinder, mirror, rotate, transformed, translate, Extent, ProfileLoop};
+use kernel::ops::{
+    extrude, make_box, make_cylinder, mirror, rotate, transformed, translate, Extent, ProfileLoop,
+};
 use kernel::{Body, KernelError};
 
 /// The plate of the extrude tests: a slot and two holes (reversed cylinders), with an ellipse
@@ -47,7 +49,10 @@ fn part() -> (Body, f64) {
             ellipse,
         ],
     );
-    let area = 60.0 * 40.0 + 2.0 / 3.0 * 60.0 * 10.0 - 2.0 * PI * 9.0 - (2.0 * 4.0 * 15.0 + PI * 16.0) - PI * 8.0;
+    let area = 60.0 * 40.0 + 2.0 / 3.0 * 60.0 * 10.0
+        - 2.0 * PI * 9.0
+        - (2.0 * 4.0 * 15.0 + PI * 16.0)
+        - PI * 8.0;
     let (b, _) = extrude("pad1", &p, Extent::Distance(5.0), &tol()).unwrap();
     (b, area * 5.0)
 }
@@ -56,7 +61,10 @@ fn part() -> (Body, f64) {
 fn rotation_keeps_names_validity_and_mass() {
     let (b, vol) = part();
     assert_valid(&b, 4);
-    let axis = Line { origin: DVec3::new(1.0, -2.0, 3.0), dir: DVec3::new(1.0, 2.0, 2.0) / 3.0 };
+    let axis = Line {
+        origin: DVec3::new(1.0, -2.0, 3.0),
+        dir: DVec3::new(1.0, 2.0, 2.0) / 3.0,
+    };
     let angle = 0.7;
     let r = rotate(&b, &axis, angle, &tol()).unwrap();
     assert_valid(&r, 4);
@@ -70,31 +78,61 @@ fn rotation_keeps_names_validity_and_mass() {
     let want = axis.origin + q * (mb.centroid - axis.origin);
     assert_point(mr.centroid, want, 1e-9 * 60.0, "centroid");
     for v in b.topo.vertex_ids() {
-        assert_point(r.point(v), axis.origin + q * (b.point(v) - axis.origin), 1e-12, "vertex");
+        assert_point(
+            r.point(v),
+            axis.origin + q * (b.point(v) - axis.origin),
+            1e-12,
+            "vertex",
+        );
     }
 }
 
 #[test]
 fn mirror_keeps_names_and_validity_and_flips_the_centroid() {
     let (b, vol) = part();
-    let plane = Plane { frame: Frame::from_z(DVec3::new(2.0, 1.0, -1.0), DVec3::new(1.0, -0.5, 0.25)).unwrap() };
+    let plane = Plane {
+        frame: Frame::from_z(DVec3::new(2.0, 1.0, -1.0), DVec3::new(1.0, -0.5, 0.25)).unwrap(),
+    };
     let m = mirror(&b, &plane, &tol()).unwrap();
     assert_valid(&m, 4);
     assert_eq!(b.names, m.names);
     let mm = props(&m);
-    assert_rel(mm.volume, vol, 1e-9, "mirrored volume (positive: outward normals kept)");
-    assert_point(mm.centroid, mirror_map(&plane).transform_point3(props(&b).centroid), 1e-9 * 60.0, "centroid");
+    assert_rel(
+        mm.volume,
+        vol,
+        1e-9,
+        "mirrored volume (positive: outward normals kept)",
+    );
+    assert_point(
+        mm.centroid,
+        mirror_map(&plane).transform_point3(props(&b).centroid),
+        1e-9 * 60.0,
+        "centroid",
+    );
 }
 
 #[test]
 fn mirrored_primitives_pass_checks() {
     let t = tol();
-    let plane = Plane { frame: Frame::from_z(DVec3::ZERO, DVec3::X).unwrap() };
-    let (bx, _) = make_box("box1", DVec3::new(1.0, 2.0, 3.0), DVec3::new(4.0, 5.0, 6.0), &t).unwrap();
+    let plane = Plane {
+        frame: Frame::from_z(DVec3::ZERO, DVec3::X).unwrap(),
+    };
+    let (bx, _) = make_box(
+        "box1",
+        DVec3::new(1.0, 2.0, 3.0),
+        DVec3::new(4.0, 5.0, 6.0),
+        &t,
+    )
+    .unwrap();
     let mb = mirror(&bx, &plane, &t).unwrap();
     assert_valid(&mb, 0);
     assert_rel(props(&mb).volume, 120.0, 1e-9, "box volume");
-    assert_point(props(&mb).centroid, DVec3::new(-3.0, 4.5, 6.0), 1e-9, "box centroid");
+    assert_point(
+        props(&mb).centroid,
+        DVec3::new(-3.0, 4.5, 6.0),
+        1e-9,
+        "box centroid",
+    );
     let (cy, _) = make_cylinder("cyl1", Frame::WORLD, 2.0, 5.0, &t).unwrap();
     let mc = mirror(&cy, &plane, &t).unwrap();
     assert_valid(&mc, 0);
@@ -104,7 +142,9 @@ fn mirrored_primitives_pass_checks() {
 #[test]
 fn mirror_twice_is_the_original() {
     let (b, _) = part();
-    let plane = Plane { frame: Frame::from_z(DVec3::new(0.0, 3.0, 1.0), DVec3::new(0.2, 1.0, -0.3)).unwrap() };
+    let plane = Plane {
+        frame: Frame::from_z(DVec3::new(0.0, 3.0, 1.0), DVec3::new(0.2, 1.0, -0.3)).unwrap(),
+    };
     let back = mirror(&mirror(&b, &plane, &tol()).unwrap(), &plane, &tol()).unwrap();
     assert_valid(&back, 4);
     // Same topology and senses, same names.
@@ -119,7 +159,12 @@ fn mirror_twice_is_the_original() {
         assert_eq!(r, back.edge_geom(e).range);
         for k in 0..=8 {
             let t = r.lerp(k as f64 / 8.0);
-            assert_point(back.edge_point(e, t), b.edge_point(e, t), 1e-12, "edge point");
+            assert_point(
+                back.edge_point(e, t),
+                b.edge_point(e, t),
+                1e-12,
+                "edge point",
+            );
         }
     }
     for c in b.topo.coedge_ids() {
@@ -128,10 +173,21 @@ fn mirror_twice_is_the_original() {
         for k in 0..=8 {
             let t = r.lerp(k as f64 / 8.0);
             let (p0, p1) = (b.pcurve(c).point(t), back.pcurve(c).point(t));
-            assert_point(back.surface(f).point_uv(p1), b.surface(f).point_uv(p0), 1e-11, "surface over pcurve");
+            assert_point(
+                back.surface(f).point_uv(p1),
+                b.surface(f).point_uv(p0),
+                1e-11,
+                "surface over pcurve",
+            );
             // Normals agree too (senses restored).
-            let n0 = b.surface(f).normal(p0.x, p0.y) * if b.topo.face(f).reversed { -1.0 } else { 1.0 };
-            let n1 = back.surface(f).normal(p1.x, p1.y) * if back.topo.face(f).reversed { -1.0 } else { 1.0 };
+            let n0 =
+                b.surface(f).normal(p0.x, p0.y) * if b.topo.face(f).reversed { -1.0 } else { 1.0 };
+            let n1 = back.surface(f).normal(p1.x, p1.y)
+                * if back.topo.face(f).reversed {
+                    -1.0
+                } else {
+                    1.0
+                };
             assert_point(n1, n0, 1e-9, "face normal");
         }
     }
@@ -143,15 +199,27 @@ fn translation_moves_the_centroid() {
     let d = DVec3::new(-7.0, 3.5, 100.0);
     let t = translate(&b, d, &tol()).unwrap();
     assert_valid(&t, 4);
-    assert_point(props(&t).centroid, props(&b).centroid + d, 1e-9 * 100.0, "centroid");
+    assert_point(
+        props(&t).centroid,
+        props(&b).centroid + d,
+        1e-9 * 100.0,
+        "centroid",
+    );
 }
 
 #[test]
 fn scaling_and_shear_are_rejected() {
     let (b, _) = part();
-    let shear = DAffine3::from_cols_array(&[1.0, 0.0, 0.0, 1e-6, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0]);
-    for t in [DAffine3::from_scale(DVec3::new(1.0, 1.0, 1.0 + 1e-6)), shear] {
-        assert!(matches!(transformed(&b, &t, &tol()), Err(KernelError::InvalidParameter { .. })));
+    let shear =
+        DAffine3::from_cols_array(&[1.0, 0.0, 0.0, 1e-6, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0]);
+    for t in [
+        DAffine3::from_scale(DVec3::new(1.0, 1.0, 1.0 + 1e-6)),
+        shear,
+    ] {
+        assert!(matches!(
+            transformed(&b, &t, &tol()),
+            Err(KernelError::InvalidParameter { .. })
+        ));
     }
     // A rotation built in floating point is accepted.
     assert!(transformed(&b, &DAffine3::from_rotation_z(1.234), &tol()).is_ok());
@@ -191,20 +259,49 @@ fn revolved_primitives_survive_mirror_and_rotation() {
     // Poles (degenerate edges), cone apexes and torus double seams through the uv maps.
     use kernel::ops::{make_cone, make_sphere, make_torus};
     let t = tol();
-    let f = Frame::from_z_x(DVec3::new(1.0, 2.0, -1.0), DVec3::new(0.3, 0.4, 1.0), DVec3::X).unwrap();
+    let f = Frame::from_z_x(
+        DVec3::new(1.0, 2.0, -1.0),
+        DVec3::new(0.3, 0.4, 1.0),
+        DVec3::X,
+    )
+    .unwrap();
     let bodies = [
-        (make_sphere("sph", f, 3.0, &t).unwrap().0, 4.0 / 3.0 * PI * 27.0),
-        (make_cone("cone", f, 2.0, 0.0, 5.0, &t).unwrap().0, PI * 4.0 * 5.0 / 3.0),
-        (make_cone("frustum", f, 2.0, 1.0, 5.0, &t).unwrap().0, PI * 5.0 / 3.0 * (4.0 + 2.0 + 1.0)),
-        (make_torus("tor", f, 5.0, 1.5, &t).unwrap().0, 2.0 * PI * PI * 5.0 * 1.5 * 1.5),
+        (
+            make_sphere("sph", f, 3.0, &t).unwrap().0,
+            4.0 / 3.0 * PI * 27.0,
+        ),
+        (
+            make_cone("cone", f, 2.0, 0.0, 5.0, &t).unwrap().0,
+            PI * 4.0 * 5.0 / 3.0,
+        ),
+        (
+            make_cone("frustum", f, 2.0, 1.0, 5.0, &t).unwrap().0,
+            PI * 5.0 / 3.0 * (4.0 + 2.0 + 1.0),
+        ),
+        (
+            make_torus("tor", f, 5.0, 1.5, &t).unwrap().0,
+            2.0 * PI * PI * 5.0 * 1.5 * 1.5,
+        ),
     ];
-    let plane = Plane { frame: Frame::from_z(DVec3::new(0.0, 1.0, 0.0), DVec3::new(1.0, -2.0, 0.5)).unwrap() };
-    let axis = Line { origin: DVec3::new(-1.0, 0.0, 2.0), dir: DVec3::new(0.0, 0.6, 0.8) };
+    let plane = Plane {
+        frame: Frame::from_z(DVec3::new(0.0, 1.0, 0.0), DVec3::new(1.0, -2.0, 0.5)).unwrap(),
+    };
+    let axis = Line {
+        origin: DVec3::new(-1.0, 0.0, 2.0),
+        dir: DVec3::new(0.0, 0.6, 0.8),
+    };
     for (b, vol) in bodies {
-        let g = if b.names.faces.iter().any(|n| n.feature == "tor") { 1 } else { 0 };
+        let g = if b.names.faces.iter().any(|n| n.feature == "tor") {
+            1
+        } else {
+            0
+        };
         // The primitive itself first, so a failure here is not blamed on the transform.
         assert_valid(&b, g);
-        for moved in [mirror(&b, &plane, &t).unwrap(), rotate(&b, &axis, 2.1, &t).unwrap()] {
+        for moved in [
+            mirror(&b, &plane, &t).unwrap(),
+            rotate(&b, &axis, 2.1, &t).unwrap(),
+        ] {
             assert_valid(&moved, g);
             assert_eq!(moved.names, b.names);
             let (p0, p1) = (props(&b), props(&moved));

@@ -158,7 +158,13 @@ fn time_us<T>(f: impl Fn() -> T) -> (T, f64) {
 fn main() {
     println!(
         "{:>12} {:>8} {:>8} {:>14} {:>16} {:>14} {:>16}",
-        "constraints", "unknowns", "dof", "solve_us", "resolve_us", "solve_noDOF_us", "resolve_noDOF_us"
+        "constraints",
+        "unknowns",
+        "dof",
+        "solve_us",
+        "resolve_us",
+        "solve_noDOF_us",
+        "resolve_noDOF_us"
     );
     for pairs in [1usize, 14, 142] {
         let sk = chain(pairs);
@@ -176,7 +182,10 @@ fn main() {
         assert_eq!(re.dof, 0);
         assert_eq!(
             (sol.status, re.status),
-            (sketch::Status::WellConstrained, sketch::Status::WellConstrained)
+            (
+                sketch::Status::WellConstrained,
+                sketch::Status::WellConstrained
+            )
         );
         eprintln!(
             "steps {} iterations {} | re-solve steps {} iterations {}",

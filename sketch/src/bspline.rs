@@ -38,10 +38,18 @@ pub fn derivatives(p: &[DVec2]) -> Vec<DVec2> {
         }
         let denom = if k == 0 { 4.0 } else { 4.0 - c[k - 1] };
         c[k] = 1.0 / denom;
-        r[k] = if k == 0 { rhs / denom } else { (rhs - r[k - 1]) / denom };
+        r[k] = if k == 0 {
+            rhs / denom
+        } else {
+            (rhs - r[k - 1]) / denom
+        };
     }
     for k in (0..m).rev() {
-        d[k + 1] = if k + 1 < m { r[k] - c[k] * d[k + 2] } else { r[k] };
+        d[k + 1] = if k + 1 < m {
+            r[k] - c[k] * d[k + 2]
+        } else {
+            r[k]
+        };
     }
     d
 }
@@ -57,8 +65,13 @@ pub fn bezier_spans(p: &[DVec2]) -> Vec<[DVec2; 4]> {
 /// Point and first derivative of a cubic Bezier span at `u` in `[0, 1]`.
 pub fn bezier_eval(b: &[DVec2; 4], u: f64) -> (DVec2, DVec2) {
     let v = 1.0 - u;
-    let p = b[0] * (v * v * v) + b[1] * (3.0 * v * v * u) + b[2] * (3.0 * v * u * u) + b[3] * (u * u * u);
-    let d = (b[1] - b[0]) * (3.0 * v * v) + (b[2] - b[1]) * (6.0 * v * u) + (b[3] - b[2]) * (3.0 * u * u);
+    let p = b[0] * (v * v * v)
+        + b[1] * (3.0 * v * v * u)
+        + b[2] * (3.0 * v * u * u)
+        + b[3] * (u * u * u);
+    let d = (b[1] - b[0]) * (3.0 * v * v)
+        + (b[2] - b[1]) * (6.0 * v * u)
+        + (b[3] - b[2]) * (3.0 * u * u);
     (p, d)
 }
 
@@ -88,10 +101,17 @@ mod tests {
     use super::*;
 
     fn pts() -> Vec<DVec2> {
-        [[0.0, 0.0], [1.0, 2.0], [3.0, 2.5], [4.0, 0.5], [6.0, 1.0], [7.5, 3.0]]
-            .iter()
-            .map(|a| DVec2::new(a[0], a[1]))
-            .collect()
+        [
+            [0.0, 0.0],
+            [1.0, 2.0],
+            [3.0, 2.5],
+            [4.0, 0.5],
+            [6.0, 1.0],
+            [7.5, 3.0],
+        ]
+        .iter()
+        .map(|a| DVec2::new(a[0], a[1]))
+        .collect()
     }
 
     /// Interpolates the points, is C2 across spans, and has the Bessel end tangents.
@@ -113,7 +133,9 @@ mod tests {
         let d0 = bezier_eval(&s[0], 0.0).1;
         assert!((d0 - (-3.0 * p[0] + 4.0 * p[1] - p[2]) * 0.5).length() < 1e-14);
         // A quadratic is reproduced exactly (Bessel ends are exact on parabolas).
-        let q: Vec<DVec2> = (0..5).map(|i| DVec2::new(i as f64, (i * i) as f64)).collect();
+        let q: Vec<DVec2> = (0..5)
+            .map(|i| DVec2::new(i as f64, (i * i) as f64))
+            .collect();
         let sq = bezier_spans(&q);
         let (pm, _) = bezier_eval(&sq[2], 0.5);
         assert!((pm - DVec2::new(2.5, 6.25)).length() < 1e-13);

@@ -13,7 +13,12 @@ pub const MAX_LOCAL: usize = 16;
 
 /// The arithmetic the residual formulas need.
 pub trait Num:
-    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> + Neg<Output = Self>
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
 {
     fn cst(v: f64) -> Self;
     fn val(&self) -> f64;
@@ -112,7 +117,10 @@ impl Neg for Dual {
 
 impl Num for Dual {
     fn cst(v: f64) -> Self {
-        Dual { v, d: [0.0; MAX_LOCAL] }
+        Dual {
+            v,
+            d: [0.0; MAX_LOCAL],
+        }
     }
     fn val(&self) -> f64 {
         self.v

@@ -14,7 +14,12 @@ pub(crate) enum Pt {
     /// `(x, y)` parameters.
     Xy(usize, usize),
     /// `c + r (cos a, sin a)`: an arc end.
-    Polar { cx: usize, cy: usize, r: usize, ang: usize },
+    Polar {
+        cx: usize,
+        cy: usize,
+        r: usize,
+        ang: usize,
+    },
     /// `c + R(rot) (a cos t, b sin t)`: an elliptic arc end.
     Ellip {
         cx: usize,
@@ -79,7 +84,13 @@ pub(crate) enum Form {
     /// `r (a1 - a0)`: arc length.
     ArcLen { r: usize, a0: usize, a1: usize },
     /// `sign * dist(c, line a->b) - r`: line tangent to a circle on the kept side.
-    TangentLine { a: Pt, b: Pt, c: Pt, r: usize, sign: f64 },
+    TangentLine {
+        a: Pt,
+        b: Pt,
+        c: Pt,
+        r: usize,
+        sign: f64,
+    },
     /// `|c2 - c1| - (r1 + r2)` (external) or `|c2 - c1| - sign (r1 - r2)` (internal).
     TangentCircles {
         c1: Pt,
@@ -103,7 +114,14 @@ fn pt<T: Num>(p: Pt, v: &[T]) -> (T, T) {
     match p {
         Pt::Xy(x, y) => (v[x], v[y]),
         Pt::Polar { cx, cy, r, ang } => (v[cx] + v[r] * v[ang].cos(), v[cy] + v[r] * v[ang].sin()),
-        Pt::Ellip { cx, cy, a, b, rot, t } => {
+        Pt::Ellip {
+            cx,
+            cy,
+            a,
+            b,
+            rot,
+            t,
+        } => {
             let (u, w) = (v[a] * v[t].cos(), v[b] * v[t].sin());
             let (c, s) = (v[rot].cos(), v[rot].sin());
             (v[cx] + c * u - s * w, v[cy] + s * u + c * w)
@@ -122,7 +140,10 @@ fn dir<T: Num>(d: Dir, v: &[T]) -> (T, T) {
             let (p0, p1, p2) = (pt(p0, v), pt(p1, v), pt(p2, v));
             let k = T::cst(0.5 * sign);
             let (m3, f4) = (T::cst(3.0), T::cst(4.0));
-            (k * (f4 * p1.0 - m3 * p0.0 - p2.0), k * (f4 * p1.1 - m3 * p0.1 - p2.1))
+            (
+                k * (f4 * p1.0 - m3 * p0.0 - p2.0),
+                k * (f4 * p1.1 - m3 * p0.1 - p2.1),
+            )
         }
     }
 }
@@ -188,7 +209,9 @@ pub(crate) fn residual<T: Num>(form: &Form, v: &[T], target: f64) -> T {
         }
         Form::Param { i, scale } => T::cst(scale) * v[i] - t,
         Form::ParamDiff { i, j } => v[i] - v[j] - t,
-        Form::LenDiff { a1, b1, a2, b2 } => norm(sub(pt(b1, v), pt(a1, v))) - norm(sub(pt(b2, v), pt(a2, v))) - t,
+        Form::LenDiff { a1, b1, a2, b2 } => {
+            norm(sub(pt(b1, v), pt(a1, v))) - norm(sub(pt(b2, v), pt(a2, v))) - t
+        }
         Form::ArcLen { r, a0, a1 } => v[r] * (v[a1] - v[a0]) - t,
         Form::TangentLine { a, b, c, r, sign } => {
             let (a, b, c) = (pt(a, v), pt(b, v), pt(c, v));
@@ -295,7 +318,10 @@ mod tests {
             Form::DirComp { d: m, comp: 1 },
             Form::Cross { u: l, v: m },
             Form::Dot { u: s, v: m },
-            Form::Angle { u: l, v: Dir::Axis(15) },
+            Form::Angle {
+                u: l,
+                v: Dir::Axis(15),
+            },
             Form::Param { i: 8, scale: 2.0 },
             Form::ParamDiff { i: 8, j: 10 },
             Form::LenDiff {
@@ -304,7 +330,11 @@ mod tests {
                 a2: e,
                 b2: f,
             },
-            Form::ArcLen { r: 8, a0: 9, a1: 11 },
+            Form::ArcLen {
+                r: 8,
+                a0: 9,
+                a1: 11,
+            },
             Form::TangentLine {
                 a: p,
                 b: q,
@@ -325,8 +355,18 @@ mod tests {
                 p: f,
                 c: Pt::Xy(4, 5),
             },
-            Form::SymMid { p: e, q: f, a: p, b: q },
-            Form::SymPerp { p: e, q: f, a: p, b: q },
+            Form::SymMid {
+                p: e,
+                q: f,
+                a: p,
+                b: q,
+            },
+            Form::SymPerp {
+                p: e,
+                q: f,
+                a: p,
+                b: q,
+            },
             Form::Mid {
                 p: f,
                 a: p,
@@ -336,7 +376,11 @@ mod tests {
         ];
         for form in &forms {
             let target = 0.37;
-            let duals: Vec<Dual> = x.iter().enumerate().map(|(i, &xi)| Dual::var(xi, i)).collect();
+            let duals: Vec<Dual> = x
+                .iter()
+                .enumerate()
+                .map(|(i, &xi)| Dual::var(xi, i))
+                .collect();
             let g = residual(form, &duals, target);
             assert!((g.v - residual(form, &x, target)).abs() < 1e-14);
             for i in 0..x.len() {
@@ -345,7 +389,11 @@ mod tests {
                 xp[i] += h;
                 xm[i] -= h;
                 let fd = (residual(form, &xp, target) - residual(form, &xm, target)) / (2.0 * h);
-                assert!((g.d[i] - fd).abs() < 1e-7, "{form:?} d/dx{i}: {} vs {fd}", g.d[i]);
+                assert!(
+                    (g.d[i] - fd).abs() < 1e-7,
+                    "{form:?} d/dx{i}: {} vs {fd}",
+                    g.d[i]
+                );
             }
         }
     }

@@ -127,7 +127,11 @@ fn step(ev: &Eval, mu_rel: f64) -> Option<Vec<f64>> {
     }
     let jt = ev.jac.transpose();
     let small_rows = m <= n;
-    let a: CsrMatrix<f64> = if small_rows { &ev.jac * &jt } else { &jt * &ev.jac };
+    let a: CsrMatrix<f64> = if small_rows {
+        &ev.jac * &jt
+    } else {
+        &jt * &ev.jac
+    };
     let dim = a.nrows();
     let maxdiag = (0..dim)
         .map(|i| a.get_entry(i, i).map(|e| e.into_value()).unwrap_or(0.0))

@@ -98,7 +98,10 @@ fn ends(g: &Geometry) -> Option<(DVec2, DVec2)> {
             end_angle,
         } => {
             let c = v(*center);
-            Some((c + rot(*start_angle) * *radius, c + rot(*end_angle) * *radius))
+            Some((
+                c + rot(*start_angle) * *radius,
+                c + rot(*end_angle) * *radius,
+            ))
         }
         Geometry::EllipticArc {
             center,
@@ -127,7 +130,11 @@ fn is_profile_curve(e: &EntitySpec) -> bool {
 pub(crate) fn trace_loops(entities: &[EntitySpec], tol: f64) -> Result<Vec<LoopRef>, ProfileError> {
     let mut loops = Vec::new();
     let mut open: Vec<(usize, DVec2, DVec2)> = Vec::new();
-    for (i, e) in entities.iter().enumerate().filter(|(_, e)| is_profile_curve(e)) {
+    for (i, e) in entities
+        .iter()
+        .enumerate()
+        .filter(|(_, e)| is_profile_curve(e))
+    {
         match ends(&e.geometry) {
             Some((a, b)) => open.push((i, a, b)),
             None => loops.push(LoopRef {
@@ -154,7 +161,8 @@ pub(crate) fn trace_loops(entities: &[EntitySpec], tol: f64) -> Result<Vec<LoopR
         }
     }
     let root: Vec<usize> = (0..pts.len()).map(|i| find(&mut parent, i)).collect();
-    let mut members: std::collections::BTreeMap<usize, Vec<usize>> = std::collections::BTreeMap::new();
+    let mut members: std::collections::BTreeMap<usize, Vec<usize>> =
+        std::collections::BTreeMap::new();
     for (k, r) in root.iter().enumerate() {
         members.entry(*r).or_default().push(k);
     }
@@ -176,7 +184,9 @@ pub(crate) fn trace_loops(entities: &[EntitySpec], tol: f64) -> Result<Vec<LoopR
     if !branching.is_empty() {
         branching.sort();
         branching.dedup();
-        return Err(ProfileError::Branching { entities: branching });
+        return Err(ProfileError::Branching {
+            entities: branching,
+        });
     }
     let partner = |k: usize| -> usize {
         let m = &members[&root[k]];
@@ -225,7 +235,8 @@ fn edge_area(g: &Geometry) -> f64 {
         } => {
             let c = v(*center);
             let q = |t: f64| rot(t) * *radius;
-            0.5 * (cross(c, q(*end_angle) - q(*start_angle)) + radius * radius * (end_angle - start_angle))
+            0.5 * (cross(c, q(*end_angle) - q(*start_angle))
+                + radius * radius * (end_angle - start_angle))
         }
         Geometry::EllipticArc {
             center,
@@ -237,7 +248,8 @@ fn edge_area(g: &Geometry) -> f64 {
         } => {
             let c = v(*center);
             let q = |t: f64| ellipse_point(DVec2::ZERO, *major, *minor, *rotation, t);
-            0.5 * (cross(c, q(*end_param) - q(*start_param)) + major * minor * (end_param - start_param))
+            0.5 * (cross(c, q(*end_param) - q(*start_param))
+                + major * minor * (end_param - start_param))
         }
         Geometry::Bspline { points } => {
             let p: Vec<DVec2> = points.iter().map(|a| v(*a)).collect();
@@ -295,7 +307,11 @@ pub(crate) fn flatten(g: &Geometry) -> Vec<DVec2> {
         } => {
             let n = steps(end_angle - start_angle);
             (0..=n)
-                .map(|k| v(*center) + rot(start_angle + (end_angle - start_angle) * k as f64 / n as f64) * *radius)
+                .map(|k| {
+                    v(*center)
+                        + rot(start_angle + (end_angle - start_angle) * k as f64 / n as f64)
+                            * *radius
+                })
                 .collect()
         }
         Geometry::Ellipse {
@@ -306,7 +322,15 @@ pub(crate) fn flatten(g: &Geometry) -> Vec<DVec2> {
         } => {
             let n = steps(TAU);
             (0..=n)
-                .map(|k| ellipse_point(v(*center), *major, *minor, *rotation, TAU * k as f64 / n as f64))
+                .map(|k| {
+                    ellipse_point(
+                        v(*center),
+                        *major,
+                        *minor,
+                        *rotation,
+                        TAU * k as f64 / n as f64,
+                    )
+                })
                 .collect()
         }
         Geometry::EllipticArc {
@@ -433,7 +457,11 @@ fn edge_curve(g: &Geometry, reversed: bool) -> (Curve2, Interval) {
             )
         }
         Geometry::Circle { center, radius } => {
-            let y = if reversed { DVec2::new(0.0, -1.0) } else { DVec2::Y };
+            let y = if reversed {
+                DVec2::new(0.0, -1.0)
+            } else {
+                DVec2::Y
+            };
             (
                 Curve2::Circle {
                     center: v(*center),
@@ -531,7 +559,13 @@ pub fn profile(entities: &[EntitySpec], opts: &ProfileOptions) -> Result<Profile
     let curves: Vec<(usize, Vec<DVec2>, bool)> = loops
         .iter()
         .flat_map(|l| l.edges.iter())
-        .map(|&(i, _)| (i, flatten(&entities[i].geometry), ends(&entities[i].geometry).is_none()))
+        .map(|&(i, _)| {
+            (
+                i,
+                flatten(&entities[i].geometry),
+                ends(&entities[i].geometry).is_none(),
+            )
+        })
         .collect();
     for a in 0..curves.len() {
         for b in a + 1..curves.len() {
@@ -565,8 +599,12 @@ pub fn profile(entities: &[EntitySpec], opts: &ProfileOptions) -> Result<Profile
         })
         .collect();
     let n = loops.len();
-    let contains = |outer: usize, inner: usize| -> bool { outer != inner && inside(polys[inner][0], &polys[outer]) };
-    let depth: Vec<usize> = (0..n).map(|i| (0..n).filter(|&j| contains(j, i)).count()).collect();
+    let contains = |outer: usize, inner: usize| -> bool {
+        outer != inner && inside(polys[inner][0], &polys[outer])
+    };
+    let depth: Vec<usize> = (0..n)
+        .map(|i| (0..n).filter(|&j| contains(j, i)).count())
+        .collect();
     let mut oriented: Vec<ProfileLoop> = Vec::with_capacity(n);
     for (k, l) in loops.iter().enumerate() {
         let area = loop_area(entities, l);

@@ -149,7 +149,9 @@ pub(crate) fn analyse(jac: &CsrMatrix<f64>) -> Rank {
                 }
             }
             let amax = a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            let depends_on = (0..j).filter(|&i| amax > 0.0 && a[i].abs() > COEF_TOL * amax).collect();
+            let depends_on = (0..j)
+                .filter(|&i| amax > 0.0 && a[i].abs() > COEF_TOL * amax)
+                .collect();
             rk.redundant.push(Dependency { row: j, depends_on });
             row[j - f] = 0.0;
             rk.l.push(row);

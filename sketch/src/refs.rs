@@ -18,7 +18,10 @@ pub fn parse(s: &str) -> PointRef<'_> {
             entity: e,
             role: Some(r),
         },
-        None => PointRef { entity: s, role: None },
+        None => PointRef {
+            entity: s,
+            role: None,
+        },
     }
 }
 

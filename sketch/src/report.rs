@@ -45,13 +45,22 @@ fn status_name(s: Status) -> &'static str {
 
 impl SketchReport {
     /// The report of one solve; `input` are the sketch's entities (used when it failed).
-    pub fn new(id: &str, result: &Result<Solution, SolveError>, input: &[EntitySpec]) -> SketchReport {
+    pub fn new(
+        id: &str,
+        result: &Result<Solution, SolveError>,
+        input: &[EntitySpec],
+    ) -> SketchReport {
         match result {
             Ok(s) => SketchReport {
                 id: id.to_string(),
                 status: status_name(s.status).to_string(),
                 dof: Some(s.dof),
-                diagnostics: s.diagnostics.iter().cloned().map(ReportItem::Diagnostic).collect(),
+                diagnostics: s
+                    .diagnostics
+                    .iter()
+                    .cloned()
+                    .map(ReportItem::Diagnostic)
+                    .collect(),
                 entities: s.entities.clone(),
                 measurements: s.measurements.clone(),
             },

@@ -134,10 +134,11 @@ fn sketch_size(entities: &[EntitySpec]) -> f64 {
                 add(*start, 0.0);
                 add(*end, 0.0);
             }
-            Geometry::Circle { center, radius } | Geometry::Arc { center, radius, .. } => add(*center, *radius),
-            Geometry::Ellipse { center, major, .. } | Geometry::EllipticArc { center, major, .. } => {
-                add(*center, *major)
+            Geometry::Circle { center, radius } | Geometry::Arc { center, radius, .. } => {
+                add(*center, *radius)
             }
+            Geometry::Ellipse { center, major, .. }
+            | Geometry::EllipticArc { center, major, .. } => add(*center, *major),
             Geometry::Bspline { points } => points.iter().for_each(|p| add(*p, 0.0)),
         }
     }
@@ -171,10 +172,19 @@ struct Guard {
 }
 
 impl Guard {
-    fn new(sys: &System, sketch: &Sketch, params: &[f64], opts: &SolveOptions, scale: f64) -> Guard {
+    fn new(
+        sys: &System,
+        sketch: &Sketch,
+        params: &[f64],
+        opts: &SolveOptions,
+        scale: f64,
+    ) -> Guard {
         let specs = sys.entity_specs(sketch, params);
         let loops = profile::trace_loops(&specs, opts.join_tolerance).unwrap_or_default();
-        let loop_signs = loops.iter().map(|l| profile::loop_area(&specs, l).signum()).collect();
+        let loop_signs = loops
+            .iter()
+            .map(|l| profile::loop_area(&specs, l).signum())
+            .collect();
         Guard {
             loops,
             loop_signs,
@@ -183,14 +193,21 @@ impl Guard {
     }
 
     /// The first orientation change from `prev` to `next`, if any.
-    fn check(&self, sys: &System, sketch: &Sketch, prev: &[f64], next: &[f64]) -> Option<(String, FlipKind)> {
+    fn check(
+        &self,
+        sys: &System,
+        sketch: &Sketch,
+        prev: &[f64],
+        next: &[f64],
+    ) -> Option<(String, FlipKind)> {
         for e in &sys.entities {
             let (p, q) = (&prev[e.off..e.off + e.len], &next[e.off..e.off + e.len]);
             let flip = match e.kind {
                 Kind::Line => {
                     let (d0, d1) = ([p[2] - p[0], p[3] - p[1]], [q[2] - q[0], q[3] - q[1]]);
                     let len = d1[0].hypot(d1[1]);
-                    (d0[0] * d1[0] + d0[1] * d1[1] <= 0.0 || len <= self.min_len).then_some(FlipKind::LineReversed)
+                    (d0[0] * d1[0] + d0[1] * d1[1] <= 0.0 || len <= self.min_len)
+                        .then_some(FlipKind::LineReversed)
                 }
                 Kind::Circle => (q[2] <= 0.0).then_some(FlipKind::RadiusCollapsed),
                 Kind::Arc => {
@@ -227,7 +244,11 @@ impl Guard {
             let specs = sys.entity_specs(sketch, next);
             for (l, s) in self.loops.iter().zip(&self.loop_signs) {
                 if profile::loop_area(&specs, l).signum() != *s {
-                    let ids: Vec<&str> = l.edges.iter().map(|(i, _)| sys.entities[*i].id.as_str()).collect();
+                    let ids: Vec<&str> = l
+                        .edges
+                        .iter()
+                        .map(|(i, _)| sys.entities[*i].id.as_str())
+                        .collect();
                     return Some((ids.join("+"), FlipKind::ProfileWinding));
                 }
             }
@@ -248,8 +269,11 @@ fn collapsing(sys: &System, x0: &[f64], x: &[f64]) -> Option<(String, FlipKind)>
     for e in &sys.entities {
         let (p, q) = (&x0[e.off..e.off + e.len], &x[e.off..e.off + e.len]);
         let k = match e.kind {
-            Kind::Line => small((q[2] - q[0]).hypot(q[3] - q[1]), (p[2] - p[0]).hypot(p[3] - p[1]))
-                .then_some(FlipKind::LineReversed),
+            Kind::Line => small(
+                (q[2] - q[0]).hypot(q[3] - q[1]),
+                (p[2] - p[0]).hypot(p[3] - p[1]),
+            )
+            .then_some(FlipKind::LineReversed),
             Kind::Circle => small(q[2], p[2]).then_some(FlipKind::RadiusCollapsed),
             Kind::Arc => {
                 if small(q[2], p[2]) {
@@ -431,12 +455,17 @@ pub fn solve(sketch: &Sketch, opts: &SolveOptions) -> Result<Solution, SolveErro
             with.dedup();
             diagnostics.push(Diagnostic::Redundant {
                 constraint: sys.constraint_ids[c].clone(),
-                redundant_with: with.into_iter().map(|o| sys.constraint_ids[o].clone()).collect(),
+                redundant_with: with
+                    .into_iter()
+                    .map(|o| sys.constraint_ids[o].clone())
+                    .collect(),
             });
         }
         if dof > 0 {
             for e in &sys.entities {
-                let ecols: Vec<usize> = (e.off..e.off + e.len).filter_map(|g| cols.col_of[g]).collect();
+                let ecols: Vec<usize> = (e.off..e.off + e.len)
+                    .filter_map(|g| cols.col_of[g])
+                    .collect();
                 let dirs = rank::free_directions(&rk, &ecols);
                 if dirs.is_empty() {
                     continue;
@@ -497,7 +526,9 @@ pub fn solve(sketch: &Sketch, opts: &SolveOptions) -> Result<Solution, SolveErro
 fn normalise_angles(mut entities: Vec<EntitySpec>) -> Vec<EntitySpec> {
     for e in &mut entities {
         if let Geometry::Arc {
-            start_angle, end_angle, ..
+            start_angle,
+            end_angle,
+            ..
         } = &mut e.geometry
         {
             let w = (*start_angle + PI).rem_euclid(TAU) - PI;
@@ -544,7 +575,10 @@ fn diagnose_failure(
             let mut cs: Vec<usize> = rows.iter().map(|&r| sys.eqs[r].constraint).collect();
             cs.sort_unstable();
             cs.dedup();
-            let g: Vec<String> = cs.into_iter().map(|c| sys.constraint_ids[c].clone()).collect();
+            let g: Vec<String> = cs
+                .into_iter()
+                .map(|c| sys.constraint_ids[c].clone())
+                .collect();
             if !groups.contains(&g) {
                 groups.push(g);
             }

@@ -10,7 +10,12 @@ use crate::spec::{ConstraintKind, EntitySpec, Geometry, Sketch};
 const MARGIN: f64 = 0.08;
 
 fn bounds(entities: &[EntitySpec]) -> (f64, f64, f64, f64) {
-    let (mut x0, mut y0, mut x1, mut y1) = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
+    let (mut x0, mut y0, mut x1, mut y1) = (
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    );
     let mut add = |p: [f64; 2], r: f64| {
         x0 = x0.min(p[0] - r);
         y0 = y0.min(p[1] - r);
@@ -24,10 +29,11 @@ fn bounds(entities: &[EntitySpec]) -> (f64, f64, f64, f64) {
                 add(*start, 0.0);
                 add(*end, 0.0)
             }
-            Geometry::Circle { center, radius } | Geometry::Arc { center, radius, .. } => add(*center, *radius),
-            Geometry::Ellipse { center, major, .. } | Geometry::EllipticArc { center, major, .. } => {
-                add(*center, *major)
+            Geometry::Circle { center, radius } | Geometry::Arc { center, radius, .. } => {
+                add(*center, *radius)
             }
+            Geometry::Ellipse { center, major, .. }
+            | Geometry::EllipticArc { center, major, .. } => add(*center, *major),
             Geometry::Bspline { points } => points.iter().for_each(|p| add(*p, 0.0)),
         }
     }
@@ -135,14 +141,23 @@ pub fn to_svg(sketch: &Sketch, entities: &[EntitySpec]) -> String {
             g => {
                 // Arcs, elliptic arcs and splines as polylines.
                 let pts = crate::profile::flatten(g);
-                let p: Vec<String> = pts.iter().map(|q| format!("{:.6},{:.6}", q.x, q.y)).collect();
-                let _ = writeln!(s, r#"<polyline id="{id}" points="{}" {style}/>"#, p.join(" "));
+                let p: Vec<String> = pts
+                    .iter()
+                    .map(|q| format!("{:.6},{:.6}", q.x, q.y))
+                    .collect();
+                let _ = writeln!(
+                    s,
+                    r#"<polyline id="{id}" points="{}" {style}/>"#,
+                    p.join(" ")
+                );
             }
         }
     }
     let _ = writeln!(s, "</g>");
     for c in &sketch.constraints {
-        let Some(value) = c.kind.value() else { continue };
+        let Some(value) = c.kind.value() else {
+            continue;
+        };
         let target = match &c.kind {
             ConstraintKind::Distance { a, .. }
             | ConstraintKind::HorizontalDistance { a, .. }
@@ -155,7 +170,9 @@ pub fn to_svg(sketch: &Sketch, entities: &[EntitySpec]) -> String {
             | ConstraintKind::MinorRadius { entity, .. } => entity,
             _ => continue,
         };
-        let Some(p) = anchor(entities, target) else { continue };
+        let Some(p) = anchor(entities, target) else {
+            continue;
+        };
         let shown = if matches!(c.kind, ConstraintKind::Angle { .. }) {
             format!("{:.3}°", value.to_degrees())
         } else {

@@ -81,7 +81,12 @@ pub(crate) struct System {
     pub senses: Vec<Sense>,
 }
 
-fn check_finite(e: &EntitySpec, index: usize, field: &'static str, v: f64) -> Result<(), SketchError> {
+fn check_finite(
+    e: &EntitySpec,
+    index: usize,
+    field: &'static str,
+    v: f64,
+) -> Result<(), SketchError> {
     if v.is_finite() {
         Ok(())
     } else {
@@ -95,7 +100,12 @@ fn check_finite(e: &EntitySpec, index: usize, field: &'static str, v: f64) -> Re
     }
 }
 
-fn check_positive(e: &EntitySpec, index: usize, field: &'static str, v: f64) -> Result<(), SketchError> {
+fn check_positive(
+    e: &EntitySpec,
+    index: usize,
+    field: &'static str,
+    v: f64,
+) -> Result<(), SketchError> {
     check_finite(e, index, field, v)?;
     if v > 0.0 {
         Ok(())
@@ -286,9 +296,22 @@ impl<'a> Ctx<'a> {
     }
 
     fn ellip(&mut self, e: &Ent, end: bool) -> Pt {
-        let (cx, cy, a, b, rot) = (self.g(e, 0), self.g(e, 1), self.g(e, 2), self.g(e, 3), self.g(e, 4));
+        let (cx, cy, a, b, rot) = (
+            self.g(e, 0),
+            self.g(e, 1),
+            self.g(e, 2),
+            self.g(e, 3),
+            self.g(e, 4),
+        );
         let t = self.g(e, if end { 6 } else { 5 });
-        Pt::Ellip { cx, cy, a, b, rot, t }
+        Pt::Ellip {
+            cx,
+            cy,
+            a,
+            b,
+            rot,
+            t,
+        }
     }
 
     /// A point reference.
@@ -305,7 +328,9 @@ impl<'a> Ctx<'a> {
             (Kind::Point, None) => self.xy(e, 0),
             (Kind::Line, Some("start")) => self.xy(e, 0),
             (Kind::Line, Some("end")) => self.xy(e, 2),
-            (Kind::Circle | Kind::Arc | Kind::Ellipse | Kind::EllipticArc, Some("center")) => self.xy(e, 0),
+            (Kind::Circle | Kind::Arc | Kind::Ellipse | Kind::EllipticArc, Some("center")) => {
+                self.xy(e, 0)
+            }
             (Kind::Arc, Some("start")) => self.polar(e, false),
             (Kind::Arc, Some("end")) => self.polar(e, true),
             (Kind::EllipticArc, Some("start")) => self.ellip(e, false),
@@ -319,8 +344,14 @@ impl<'a> Ctx<'a> {
                 }
                 self.xy(e, 2 * k)
             }
-            (Kind::Point, Some(_)) => return Err(bad("a point entity has no roles; use its id alone")),
-            (_, None) => return Err(bad("a point is needed: use <entity>.<role> (start, end, center)")),
+            (Kind::Point, Some(_)) => {
+                return Err(bad("a point entity has no roles; use its id alone"))
+            }
+            (_, None) => {
+                return Err(bad(
+                    "a point is needed: use <entity>.<role> (start, end, center)",
+                ))
+            }
             (_, Some(_)) => return Err(bad("unknown role for this entity kind")),
         })
     }
@@ -359,7 +390,9 @@ impl<'a> Ctx<'a> {
             Ok(e) => e,
             Err(err) => return Some(Err(err)),
         };
-        let Kind::Bspline(n) = e.kind else { return None };
+        let Kind::Bspline(n) = e.kind else {
+            return None;
+        };
         let (i0, i1, i2, sign) = match pr.role {
             Some("start") => (0, 1, 2, 1.0),
             Some("end") => (n - 1, n - 2, n - 3, -1.0),
@@ -528,7 +561,9 @@ impl System {
             id,
             index,
             kind: kind.type_name(),
-            loc: Local { globals: Vec::new() },
+            loc: Local {
+                globals: Vec::new(),
+            },
         };
         let val = value.unwrap_or(0.0);
         let invalid = |v: f64, reason: &'static str| SketchError::InvalidValue {
@@ -541,7 +576,8 @@ impl System {
         let mut forms: Vec<(Form, f64, bool, bool)> = Vec::new();
         let mut sense: Option<(Form, bool, FlipKind)> = None;
         // Sign of a form measured on the initial guess (for kept sides).
-        let initial = |cx: &Ctx, f: &Form| -> f64 { measure(f, &cx.sys.local_values(&cx.loc.globals)) };
+        let initial =
+            |cx: &Ctx, f: &Form| -> f64 { measure(f, &cx.sys.local_values(&cx.loc.globals)) };
         match kind {
             ConstraintKind::Coincident { a, b } => {
                 let (p, q) = (cx.point(a)?, cx.point(b)?);
@@ -581,20 +617,30 @@ impl System {
                 forms.push((Form::DirComp { d, comp }, 0.0, false, false));
             }
             ConstraintKind::Parallel { a, b } => {
-                let (u, v) = (cx.dir(a, "two lines or ellipses")?, cx.dir(b, "two lines or ellipses")?);
+                let (u, v) = (
+                    cx.dir(a, "two lines or ellipses")?,
+                    cx.dir(b, "two lines or ellipses")?,
+                );
                 forms.push((Form::Cross { u, v }, 0.0, false, false));
                 let s = Form::Dot { u, v };
                 sense = Some((s, initial(&cx, &s) >= 0.0, FlipKind::ParallelSense));
             }
             ConstraintKind::Perpendicular { a, b } => {
-                let (u, v) = (cx.dir(a, "two lines or ellipses")?, cx.dir(b, "two lines or ellipses")?);
+                let (u, v) = (
+                    cx.dir(a, "two lines or ellipses")?,
+                    cx.dir(b, "two lines or ellipses")?,
+                );
                 forms.push((Form::Dot { u, v }, 0.0, false, false));
                 let s = Form::Cross { u, v };
                 sense = Some((s, initial(&cx, &s) >= 0.0, FlipKind::PerpendicularSense));
             }
             ConstraintKind::Tangent { a, b } => {
                 // B-spline end with a line or circle/arc (either order).
-                let (ra, rb) = if cx.spline_end(a).is_some() { (a, b) } else { (b, a) };
+                let (ra, rb) = if cx.spline_end(a).is_some() {
+                    (a, b)
+                } else {
+                    (b, a)
+                };
                 if let Some(se) = cx.spline_end(ra) {
                     let (p, d) = se?;
                     let e = cx.entity(rb)?;
@@ -609,16 +655,23 @@ impl System {
                             let c = cx.xy(e, 0);
                             forms.push((Form::TangentRadial { d, p, c }, 0.0, false, false));
                         }
-                        _ => return Err(cx.wrong(&[e], "a B-spline end with a line, circle or arc")),
+                        _ => {
+                            return Err(cx.wrong(&[e], "a B-spline end with a line, circle or arc"))
+                        }
                     }
                 } else {
                     let (ea, eb) = (cx.entity(a)?, cx.entity(b)?);
-                    let (ea, eb) = if eb.kind == Kind::Line { (eb, ea) } else { (ea, eb) };
+                    let (ea, eb) = if eb.kind == Kind::Line {
+                        (eb, ea)
+                    } else {
+                        (ea, eb)
+                    };
                     let expected = "a line and a circle/arc, two circles/arcs, or a B-spline end";
                     match (ea.kind, eb.kind) {
                         (Kind::Line, Kind::Circle | Kind::Arc) => {
                             let (pa, pb) = (cx.xy(ea, 0), cx.xy(ea, 2));
-                            let (c, r) = cx.round(eb).ok_or_else(|| cx.wrong(&[ea, eb], expected))?;
+                            let (c, r) =
+                                cx.round(eb).ok_or_else(|| cx.wrong(&[ea, eb], expected))?;
                             let probe = Form::LineDist {
                                 p: c,
                                 a: pa,
@@ -633,7 +686,12 @@ impl System {
                                 Some(role) => {
                                     let p = if role == "start" { pa } else { pb };
                                     let d = Dir::Line(pa, pb);
-                                    forms.push((Form::TangentRadial { d, p, c }, 0.0, false, false));
+                                    forms.push((
+                                        Form::TangentRadial { d, p, c },
+                                        0.0,
+                                        false,
+                                        false,
+                                    ));
                                     sense = Some((probe, sign > 0.0, FlipKind::TangentSide));
                                 }
                                 None => forms.push((
@@ -651,8 +709,10 @@ impl System {
                             }
                         }
                         (Kind::Circle | Kind::Arc, Kind::Circle | Kind::Arc) => {
-                            let (c1, r1) = cx.round(ea).ok_or_else(|| cx.wrong(&[ea, eb], expected))?;
-                            let (c2, r2) = cx.round(eb).ok_or_else(|| cx.wrong(&[ea, eb], expected))?;
+                            let (c1, r1) =
+                                cx.round(ea).ok_or_else(|| cx.wrong(&[ea, eb], expected))?;
+                            let (c2, r2) =
+                                cx.round(eb).ok_or_else(|| cx.wrong(&[ea, eb], expected))?;
                             let shared = shared_point(sketch, &ea.id, &eb.id)
                                 .map(|r| (ea, r))
                                 .or_else(|| shared_point(sketch, &eb.id, &ea.id).map(|r| (eb, r)));
@@ -668,7 +728,8 @@ impl System {
                                 let v = cx.sys.local_values(&cx.loc.globals);
                                 let d = measure(&Form::Dist { p: c1, q: c2 }, &v);
                                 let (rv1, rv2) = (v[r1], v[r2]);
-                                let external = (d - (rv1 + rv2)).abs() <= (d - (rv1 - rv2).abs()).abs();
+                                let external =
+                                    (d - (rv1 + rv2)).abs() <= (d - (rv1 - rv2).abs()).abs();
                                 let sign = side(rv1 - rv2);
                                 forms.push((
                                     Form::TangentCircles {
@@ -693,7 +754,8 @@ impl System {
                 let (ea, eb) = (cx.entity(a)?, cx.entity(b)?);
                 match (ea.kind, eb.kind) {
                     (Kind::Line, Kind::Line) => {
-                        let (a1, b1, a2, b2) = (cx.xy(ea, 0), cx.xy(ea, 2), cx.xy(eb, 0), cx.xy(eb, 2));
+                        let (a1, b1, a2, b2) =
+                            (cx.xy(ea, 0), cx.xy(ea, 2), cx.xy(eb, 0), cx.xy(eb, 2));
                         forms.push((Form::LenDiff { a1, b1, a2, b2 }, 0.0, false, false));
                     }
                     (Kind::Circle | Kind::Arc, Kind::Circle | Kind::Arc) => {
@@ -717,7 +779,12 @@ impl System {
             }
             ConstraintKind::Concentric { a, b } => {
                 let (ea, eb) = (cx.entity(a)?, cx.entity(b)?);
-                let centred = |k: Kind| matches!(k, Kind::Circle | Kind::Arc | Kind::Ellipse | Kind::EllipticArc);
+                let centred = |k: Kind| {
+                    matches!(
+                        k,
+                        Kind::Circle | Kind::Arc | Kind::Ellipse | Kind::EllipticArc
+                    )
+                };
                 if !centred(ea.kind) || !centred(eb.kind) {
                     return Err(cx.wrong(&[ea, eb], "two circles, arcs, ellipses or elliptic arcs"));
                 }
@@ -749,7 +816,8 @@ impl System {
             }
             ConstraintKind::Distance { a, b, signed, .. } => {
                 let p = cx.point(a)?;
-                let line_b = cx.entity(refs::parse(b).entity)?.kind == Kind::Line && !b.contains('.');
+                let line_b =
+                    cx.entity(refs::parse(b).entity)?.kind == Kind::Line && !b.contains('.');
                 if line_b {
                     let (la, lb) = cx.line(b, "a point and a point or line")?;
                     let sign = if *signed {
@@ -768,7 +836,17 @@ impl System {
                             },
                         ))
                     };
-                    forms.push((Form::LineDist { p, a: la, b: lb, sign }, val, true, false));
+                    forms.push((
+                        Form::LineDist {
+                            p,
+                            a: la,
+                            b: lb,
+                            sign,
+                        },
+                        val,
+                        true,
+                        false,
+                    ));
                 } else {
                     if value.is_some() && val <= 0.0 {
                         return Err(invalid(
@@ -780,7 +858,8 @@ impl System {
                     forms.push((Form::Dist { p, q }, val, true, false));
                 }
             }
-            ConstraintKind::HorizontalDistance { a, b, .. } | ConstraintKind::VerticalDistance { a, b, .. } => {
+            ConstraintKind::HorizontalDistance { a, b, .. }
+            | ConstraintKind::VerticalDistance { a, b, .. } => {
                 let (p, q) = (cx.point(a)?, cx.point(b)?);
                 let comp = if matches!(kind, ConstraintKind::HorizontalDistance { .. }) {
                     0
@@ -813,7 +892,9 @@ impl System {
                     return Err(invalid(val, "a radius or diameter must be positive"));
                 }
                 let e = cx.entity(entity)?;
-                let (_, r) = cx.round(e).ok_or_else(|| cx.wrong(&[e], "a circle or an arc"))?;
+                let (_, r) = cx
+                    .round(e)
+                    .ok_or_else(|| cx.wrong(&[e], "a circle or an arc"))?;
                 let scale = if matches!(kind, ConstraintKind::Diameter { .. }) {
                     2.0
                 } else {
@@ -821,7 +902,8 @@ impl System {
                 };
                 forms.push((Form::Param { i: r, scale }, val, true, false));
             }
-            ConstraintKind::MajorRadius { entity, .. } | ConstraintKind::MinorRadius { entity, .. } => {
+            ConstraintKind::MajorRadius { entity, .. }
+            | ConstraintKind::MinorRadius { entity, .. } => {
                 if value.is_some() && val <= 0.0 {
                     return Err(invalid(val, "a semi-axis must be positive"));
                 }
@@ -845,7 +927,10 @@ impl System {
                 ));
             }
             ConstraintKind::Angle { a, b, .. } => {
-                let (u, v) = (cx.dir(a, "two lines or ellipses")?, cx.dir(b, "two lines or ellipses")?);
+                let (u, v) = (
+                    cx.dir(a, "two lines or ellipses")?,
+                    cx.dir(b, "two lines or ellipses")?,
+                );
                 forms.push((Form::Angle { u, v }, val, true, true));
             }
         }
@@ -953,7 +1038,12 @@ impl System {
             Kind::Ellipse => &["cx", "cy", "major", "minor", "rotation"],
             Kind::EllipticArc => &["cx", "cy", "major", "minor", "rotation", "t0", "t1"],
             Kind::Bspline(_) => {
-                return format!("{}.p{}.{}", e.id, k / 2, if k.is_multiple_of(2) { "x" } else { "y" });
+                return format!(
+                    "{}.p{}.{}",
+                    e.id,
+                    k / 2,
+                    if k.is_multiple_of(2) { "x" } else { "y" }
+                );
             }
         };
         format!("{}.{}", e.id, names[k])

@@ -167,8 +167,11 @@ fn missing_value_duplicate_id_and_degenerate_entities() {
         matches!(e, SketchError::InvalidEntity { ref entity, field: "end", .. } if entity == "l1"),
         "{e:?}"
     );
-    let spline = "[[entities]]\nid = \"s\"\nkind = \"bspline\"\npoints = [[0.0, 0.0], [1.0, 1.0]]\n";
-    assert!(matches!(err(spline), SketchError::InvalidEntity { ref entity, field: "points", .. } if entity == "s"));
+    let spline =
+        "[[entities]]\nid = \"s\"\nkind = \"bspline\"\npoints = [[0.0, 0.0], [1.0, 1.0]]\n";
+    assert!(
+        matches!(err(spline), SketchError::InvalidEntity { ref entity, field: "points", .. } if entity == "s")
+    );
 }
 
 #[test]

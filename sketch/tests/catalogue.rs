@@ -51,7 +51,9 @@ fn cases() -> Vec<Case> {
     b.point("p", 3.4, 2.5)
         .on("on", "p", "l1")
         .hdist("x", "l1.start", "p", 3.0);
-    v.push(case("point_on_line", &b, 0, |s| close_pt(pt(s, "p"), [3.0, 3.0], "p")));
+    v.push(case("point_on_line", &b, 0, |s| {
+        close_pt(pt(s, "p"), [3.0, 3.0], "p")
+    }));
 
     let mut b = B::new();
     b.circle("c", [0.2, 0.0], 4.5)
@@ -65,7 +67,8 @@ fn cases() -> Vec<Case> {
     }));
 
     let mut b = B::new();
-    b.arc("a", [0.2, 0.0], 4.5, 0.0, 2.0).fix("o", "a.center", 0.0, 0.0);
+    b.arc("a", [0.2, 0.0], 4.5, 0.0, 2.0)
+        .fix("o", "a.center", 0.0, 0.0);
     b.fix("fa0", "a.start", 5.0, 0.0)
         .point("p", -3.2, 3.5)
         .on("on", "p", "a")
@@ -79,7 +82,11 @@ fn cases() -> Vec<Case> {
     );
     v.push(case("point_on_arc", &b, 0, |s| {
         close_pt(pt(s, "p"), [-3.0, 4.0], "p");
-        close_pt(pt(s, "a.end"), [5.0 * 2.0f64.cos(), 5.0 * 2.0f64.sin()], "a.end");
+        close_pt(
+            pt(s, "a.end"),
+            [5.0 * 2.0f64.cos(), 5.0 * 2.0f64.sin()],
+            "a.end",
+        );
     }));
 
     let mut b = B::new();
@@ -130,7 +137,13 @@ fn cases() -> Vec<Case> {
     b.line("l2", [0.0, 5.0], [3.5, 5.6])
         .fix("f", "l2.start", 0.0, 5.0)
         .length("L", "l2", 4.0)
-        .c("p", K::Parallel { a: s("l1"), b: s("l2") });
+        .c(
+            "p",
+            K::Parallel {
+                a: s("l1"),
+                b: s("l2"),
+            },
+        );
     v.push(case("parallel", &b, 0, |s| {
         close_pt(pt(s, "l2.end"), [4.0, 5.0], "l2.end")
     }));
@@ -140,7 +153,13 @@ fn cases() -> Vec<Case> {
     b.line("l2", [2.0, 1.0], [2.5, 3.8])
         .fix("f", "l2.start", 2.0, 1.0)
         .length("L", "l2", 3.0)
-        .c("p", K::Perpendicular { a: s("l1"), b: s("l2") });
+        .c(
+            "p",
+            K::Perpendicular {
+                a: s("l1"),
+                b: s("l2"),
+            },
+        );
     v.push(case("perpendicular", &b, 0, |s| {
         close_pt(pt(s, "l2.end"), [2.0, 4.0], "l2.end")
     }));
@@ -237,19 +256,26 @@ fn cases() -> Vec<Case> {
     b.circle("c2", [10.0, 0.0], 2.0)
         .fix("o2", "c2.center", 10.0, 0.0)
         .equal("eq", "c1", "c2");
-    v.push(case("equal_radius", &b, 0, |s| close(radius_of(s, "c2"), 4.0, "r2")));
+    v.push(case("equal_radius", &b, 0, |s| {
+        close(radius_of(s, "c2"), 4.0, "r2")
+    }));
 
     let mut b = B::new();
     fixed_line(&mut b, "ax", [0.0, 0.0], [0.0, 10.0]);
-    b.point("a", 3.0, 2.0).fix("fa", "a", 3.0, 2.0).point("b", -2.5, 2.4).c(
-        "sym",
-        K::Symmetric {
-            a: s("a"),
-            b: s("b"),
-            axis: s("ax"),
-        },
-    );
-    v.push(case("symmetric", &b, 0, |s| close_pt(pt(s, "b"), [-3.0, 2.0], "b")));
+    b.point("a", 3.0, 2.0)
+        .fix("fa", "a", 3.0, 2.0)
+        .point("b", -2.5, 2.4)
+        .c(
+            "sym",
+            K::Symmetric {
+                a: s("a"),
+                b: s("b"),
+                axis: s("ax"),
+            },
+        );
+    v.push(case("symmetric", &b, 0, |s| {
+        close_pt(pt(s, "b"), [-3.0, 2.0], "b")
+    }));
 
     let mut b = B::new();
     fixed_line(&mut b, "l", [0.0, 0.0], [4.0, 6.0]);
@@ -260,21 +286,29 @@ fn cases() -> Vec<Case> {
             line: s("l"),
         },
     );
-    v.push(case("midpoint", &b, 0, |s| close_pt(pt(s, "m"), [2.0, 3.0], "m")));
+    v.push(case("midpoint", &b, 0, |s| {
+        close_pt(pt(s, "m"), [2.0, 3.0], "m")
+    }));
 
     let mut b = B::new();
     b.circle("c1", [1.0, 2.0], 3.0)
         .fix("o", "c1.center", 1.0, 2.0)
         .radius("r1", "c1", 3.0);
-    b.circle("c2", [1.5, 1.4], 1.0)
-        .radius("r2", "c2", 1.0)
-        .c("cc", K::Concentric { a: s("c1"), b: s("c2") });
+    b.circle("c2", [1.5, 1.4], 1.0).radius("r2", "c2", 1.0).c(
+        "cc",
+        K::Concentric {
+            a: s("c1"),
+            b: s("c2"),
+        },
+    );
     v.push(case("concentric", &b, 0, |s| {
         close_pt(pt(s, "c2.center"), [1.0, 2.0], "c2.center")
     }));
 
     let mut b = B::new();
-    b.point("p", 6.0, -2.0).fix("f", "p", 7.0, -3.0).point("q", 1.0, 1.0);
+    b.point("p", 6.0, -2.0)
+        .fix("f", "p", 7.0, -3.0)
+        .point("q", 1.0, 1.0);
     v.push(case("fix (and a free point: dof 2)", &b, 2, |s| {
         close_pt(pt(s, "p"), [7.0, -3.0], "p");
         close_pt(pt(s, "q"), [1.0, 1.0], "q (unconstrained: does not move)");
@@ -295,9 +329,12 @@ fn cases() -> Vec<Case> {
     b.point("p", 3.0, -2.0)
         .hdist("x", "l.start", "p", 3.0)
         .dist("d", "p", "l", 4.0);
-    v.push(case("distance_point_line_unsigned_keeps_side", &b, 0, |s| {
-        close_pt(pt(s, "p"), [3.0, -4.0], "p")
-    }));
+    v.push(case(
+        "distance_point_line_unsigned_keeps_side",
+        &b,
+        0,
+        |s| close_pt(pt(s, "p"), [3.0, -4.0], "p"),
+    ));
 
     let mut b = B::new();
     fixed_line(&mut b, "l", [0.0, 0.0], [10.0, 0.0]);
@@ -347,17 +384,23 @@ fn cases() -> Vec<Case> {
     b.circle("c", [0.0, 0.0], 6.0)
         .fix("o", "c.center", 0.0, 0.0)
         .radius("r", "c", 7.0);
-    v.push(case("radius", &b, 0, |s| close(radius_of(s, "c"), 7.0, "r")));
+    v.push(case("radius", &b, 0, |s| {
+        close(radius_of(s, "c"), 7.0, "r")
+    }));
 
     let mut b = B::new();
-    b.circle("c", [0.0, 0.0], 6.0).fix("o", "c.center", 0.0, 0.0).c(
-        "d",
-        K::Diameter {
-            entity: s("c"),
-            value: Some(10.0),
-        },
-    );
-    v.push(case("diameter", &b, 0, |s| close(radius_of(s, "c"), 5.0, "r")));
+    b.circle("c", [0.0, 0.0], 6.0)
+        .fix("o", "c.center", 0.0, 0.0)
+        .c(
+            "d",
+            K::Diameter {
+                entity: s("c"),
+                value: Some(10.0),
+            },
+        );
+    v.push(case("diameter", &b, 0, |s| {
+        close(radius_of(s, "c"), 5.0, "r")
+    }));
 
     let mut b = B::new();
     fixed_line(&mut b, "l1", [0.0, 0.0], [10.0, 0.0]);
@@ -398,15 +441,20 @@ fn cases() -> Vec<Case> {
             value: Some(2.0),
         },
     );
-    v.push(case("ellipse_major_minor_angle", &b, 0, |s| match ent(s, "e") {
-        Geometry::Ellipse {
-            major, minor, rotation, ..
-        } => {
-            close(*major, 4.0, "a");
-            close(*minor, 2.0, "b");
-            close(*rotation, FRAC_PI_6, "rot");
+    v.push(case("ellipse_major_minor_angle", &b, 0, |s| {
+        match ent(s, "e") {
+            Geometry::Ellipse {
+                major,
+                minor,
+                rotation,
+                ..
+            } => {
+                close(*major, 4.0, "a");
+                close(*minor, 2.0, "b");
+                close(*rotation, FRAC_PI_6, "rot");
+            }
+            g => panic!("{g:?}"),
         }
-        g => panic!("{g:?}"),
     }));
 
     let mut b = B::new();
@@ -431,7 +479,11 @@ fn cases() -> Vec<Case> {
         .hdist("x1", "ea.center", "ea.end", -2.5);
     v.push(case("elliptic_arc", &b, 0, |s| {
         close_pt(pt(s, "ea.start"), [5.0 * FRAC_PI_6.cos(), 1.5], "start");
-        close_pt(pt(s, "ea.end"), [-2.5, 3.0 * (2.0 * FRAC_PI_3).sin()], "end");
+        close_pt(
+            pt(s, "ea.end"),
+            [-2.5, 3.0 * (2.0 * FRAC_PI_3).sin()],
+            "end",
+        );
     }));
 
     let mut b = B::new();
@@ -445,7 +497,11 @@ fn cases() -> Vec<Case> {
         .tangent("t", "c", "scan")
         .vdist("cy", "axis.start", "c.center", 0.0);
     v.push(case("external_reference_geometry", &b, 0, |s| {
-        close_pt(pt(s, "p"), [20.0, 12.0], "p (kept on the right of the axis)");
+        close_pt(
+            pt(s, "p"),
+            [20.0, 12.0],
+            "p (kept on the right of the axis)",
+        );
         close_pt(pt(s, "c.center"), [72.0, 0.0], "c.center");
         close_pt(pt(s, "axis.end"), [0.0, 100.0], "external line unchanged");
     }));
@@ -509,9 +565,14 @@ fn cases() -> Vec<Case> {
         0,
         |s| check_rounded_rect(s, 100.0, 60.0, 10.0),
     ));
-    v.push(case("trunk_slot", &B { sk: slot(80.0, 15.0) }, 0, |s| {
-        check_slot(s, 80.0, 15.0)
-    }));
+    v.push(case(
+        "trunk_slot",
+        &B {
+            sk: slot(80.0, 15.0),
+        },
+        0,
+        |s| check_slot(s, 80.0, 15.0),
+    ));
     v.push(case(
         "flange_half_section",
         &B {
@@ -544,10 +605,17 @@ fn cases() -> Vec<Case> {
         0,
         |s| check_triangle_sas(s, 10.0, 6.0, 1.0),
     ));
-    v.push(case("fillet_corner", &B { sk: fillet_corner(8.0) }, 0, |s| {
-        check_fillet_corner(s, 8.0)
+    v.push(case(
+        "fillet_corner",
+        &B {
+            sk: fillet_corner(8.0),
+        },
+        0,
+        |s| check_fillet_corner(s, 8.0),
+    ));
+    v.push(case("belt_tangent", &B { sk: belt(60.0) }, 0, |s| {
+        check_belt(s, 60.0)
     }));
-    v.push(case("belt_tangent", &B { sk: belt(60.0) }, 0, |s| check_belt(s, 60.0)));
     let _ = PI;
     v
 }

@@ -109,8 +109,10 @@ fn under_constrained_entities_and_their_free_directions() {
     let mut b = B::new();
     // l1: start fixed, end free (2 dof, along x2 and y2). c1: centre fixed, radius free
     // (1 dof, along r). l2: horizontal, fully free otherwise (3 dof).
-    b.line("l1", [0.0, 0.0], [5.0, 3.0]).fix("f", "l1.start", 0.0, 0.0);
-    b.circle("c1", [10.0, 0.0], 2.0).fix("fc", "c1.center", 10.0, 0.0);
+    b.line("l1", [0.0, 0.0], [5.0, 3.0])
+        .fix("f", "l1.start", 0.0, 0.0);
+    b.circle("c1", [10.0, 0.0], 2.0)
+        .fix("fc", "c1.center", 10.0, 0.0);
     b.line("l2", [0.0, 10.0], [5.0, 10.0]).horizontal("h", "l2");
     b.point("p", 1.0, 1.0).fix("fp", "p", 1.0, 1.0);
     let sol = solve(&b.build());
@@ -165,16 +167,28 @@ fn the_report_json_has_the_cli_shape() {
     assert_eq!(v["entities"].as_array().unwrap().len(), 4);
     assert_eq!(v["entities"][1]["id"], "l2");
     let end = &v["entities"][1]["end"];
-    assert!((end[0].as_f64().unwrap() - 100.0).abs() < 1e-9 && (end[1].as_f64().unwrap() - 60.0).abs() < 1e-9);
+    assert!(
+        (end[0].as_f64().unwrap() - 100.0).abs() < 1e-9
+            && (end[1].as_f64().unwrap() - 60.0).abs() < 1e-9
+    );
 
     let mut b = B::new();
-    b.point("p", 0.0, 0.0).fix("fa", "p", 0.0, 0.0).fix("fb", "p", 1.0, 0.0);
+    b.point("p", 0.0, 0.0)
+        .fix("fa", "p", 0.0, 0.0)
+        .fix("fb", "p", 1.0, 0.0);
     let sk = b.build();
-    let rep = sketch::SketchReport::new("s2", &sketch::solve(&sk, &SolveOptions::default()), &sk.entities);
+    let rep = sketch::SketchReport::new(
+        "s2",
+        &sketch::solve(&sk, &SolveOptions::default()),
+        &sk.entities,
+    );
     let v = serde_json::to_value(&rep).unwrap();
     assert_eq!(v["status"], "conflicting");
     assert!(v["dof"].is_null());
-    assert_eq!(v["diagnostics"][0]["error"]["Conflicting"]["groups"][0][1], "fb");
+    assert_eq!(
+        v["diagnostics"][0]["error"]["Conflicting"]["groups"][0][1],
+        "fb"
+    );
 }
 
 #[test]
@@ -186,7 +200,11 @@ fn the_svg_draws_every_entity_and_labels_dimensions() {
     for id in ["b", "r", "t", "l", "abr", "atr", "atl", "abl"] {
         assert!(svg.contains(&format!("id=\"{id}\"")), "{id} missing");
     }
-    assert!(svg.contains(">W = 100.000<") && svg.contains(">H = 60.000<") && svg.contains(">R = 10.000<"));
+    assert!(
+        svg.contains(">W = 100.000<")
+            && svg.contains(">H = 60.000<")
+            && svg.contains(">R = 10.000<")
+    );
     // Deterministic output.
     assert_eq!(svg, sketch::to_svg(&sk, &sol.entities));
 }

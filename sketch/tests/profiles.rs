@@ -45,7 +45,11 @@ fn rounded_rectangle_is_one_ccw_region_with_the_exact_area() {
     assert_eq!(outer.edges.len(), 8);
     check_loop(outer, true);
     let exact = w * h - (4.0 - PI) * r * r;
-    assert!((outer.area - exact).abs() < 1e-9, "area {} vs {exact}", outer.area);
+    assert!(
+        (outer.area - exact).abs() < 1e-9,
+        "area {} vs {exact}",
+        outer.area
+    );
     // Arc edges run counter-clockwise with their sweep as range.
     let a = outer.edges.iter().find(|e| e.entity == "abr").unwrap();
     assert!((a.range.hi - PI / 2.0).abs() < 1e-9);
@@ -114,7 +118,9 @@ fn slot_and_spline_profiles_close_with_exact_areas() {
 
     // A D shape: a parabola-reproducing spline closed by a line. Area under y = 4 - x^2/4
     // on [-4, 4] is 64/3 (the Bessel-ended spline reproduces the parabola exactly).
-    let pts: Vec<[f64; 2]> = (-4..=4).map(|i| [i as f64, 4.0 - (i * i) as f64 / 4.0]).collect();
+    let pts: Vec<[f64; 2]> = (-4..=4)
+        .map(|i| [i as f64, 4.0 - (i * i) as f64 / 4.0])
+        .collect();
     let mut b = B::new();
     b.spline("s", &pts).line("base", [-4.0, 0.0], [4.0, 0.0]);
     let p = profile(&b.build().entities, &ProfileOptions::default()).unwrap();
@@ -154,7 +160,10 @@ fn open_profile_and_self_intersection_name_the_entities() {
         .line("d", [0.0, 10.0], [0.0, 0.0]);
     assert_eq!(
         profile(&b.build().entities, &ProfileOptions::default()),
-        Err(ProfileError::SelfIntersection { a: s("a"), b: s("c") })
+        Err(ProfileError::SelfIntersection {
+            a: s("a"),
+            b: s("c")
+        })
     );
 
     // A circle crossing a square's side.
@@ -166,7 +175,10 @@ fn open_profile_and_self_intersection_name_the_entities() {
     b.circle("k", [10.0, 5.0], 2.0);
     assert_eq!(
         profile(&b.build().entities, &ProfileOptions::default()),
-        Err(ProfileError::SelfIntersection { a: s("b"), b: s("k") })
+        Err(ProfileError::SelfIntersection {
+            a: s("b"),
+            b: s("k")
+        })
     );
 
     // Three lines meeting at one point.

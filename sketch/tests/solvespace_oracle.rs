@@ -87,7 +87,8 @@ fn rounded_rect_lengths(w: f64, h: f64, r: f64, with_size: bool) -> Sketch {
     sk.constraints.retain(|c| c.id != "W" && c.id != "H");
     if with_size {
         let mut b = B { sk };
-        b.length("W", "b", w - 2.0 * r).length("H", "r", h - 2.0 * r);
+        b.length("W", "b", w - 2.0 * r)
+            .length("H", "r", h - 2.0 * r);
         sk = b.build();
     }
     sk
@@ -110,8 +111,20 @@ fn trapezoid() -> Sketch {
         .length("a", "l1", 10.0)
         .length("b", "l2", 4.0)
         .length("c", "l3", 6.0)
-        .c("perp", K::Perpendicular { a: s("l1"), b: s("l2") })
-        .c("par", K::Parallel { a: s("l1"), b: s("l3") })
+        .c(
+            "perp",
+            K::Perpendicular {
+                a: s("l1"),
+                b: s("l2"),
+            },
+        )
+        .c(
+            "par",
+            K::Parallel {
+                a: s("l1"),
+                b: s("l3"),
+            },
+        )
         .c(
             "mid",
             K::Midpoint {
@@ -173,9 +186,17 @@ fn solvespace_agrees_on_dof_and_coordinates() {
     assert_eq!(answer.len(), cases.len());
     let mut worst: f64 = 0.0;
     for ((name, sk, well_posed), theirs) in cases.iter().zip(answer) {
-        assert_eq!(theirs["result"], "okay", "{name}: SolveSpace {}", theirs["result"]);
+        assert_eq!(
+            theirs["result"], "okay",
+            "{name}: SolveSpace {}",
+            theirs["result"]
+        );
         let ours = solve(sk);
-        assert_eq!(ours.dof as u64, theirs["dof"].as_u64().unwrap(), "{name}: dof");
+        assert_eq!(
+            ours.dof as u64,
+            theirs["dof"].as_u64().unwrap(),
+            "{name}: dof"
+        );
         if !well_posed {
             continue;
         }

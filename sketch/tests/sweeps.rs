@@ -45,7 +45,10 @@ fn sweeps() -> Vec<Sweep> {
             build: Box::new(|a| ellipse_section(a, 30.0)),
             check: Box::new(|s, a| match ent(s, "e") {
                 sketch::Geometry::Ellipse {
-                    major, minor, rotation, ..
+                    major,
+                    minor,
+                    rotation,
+                    ..
                 } => {
                     close(*major, a, "a");
                     close(*minor, 30.0, "b");
@@ -191,10 +194,14 @@ fn leaving_the_valid_range_names_the_topology_change() {
     )
     .unwrap_err();
     match err {
-        SolveError::DidNotConverge { reached, residuals, .. } => {
+        SolveError::DidNotConverge {
+            reached, residuals, ..
+        } => {
             assert!((reached - 0.9).abs() < 0.01, "reached {reached}");
             assert!(
-                residuals.iter().any(|r| r.constraint == "a" && r.residual > 1e-3),
+                residuals
+                    .iter()
+                    .any(|r| r.constraint == "a" && r.residual > 1e-3),
                 "{residuals:?}"
             );
             assert!(
@@ -243,7 +250,10 @@ fn a_change_that_would_mirror_a_profile_is_refused() {
     // Still on the same side: fine.
     let ok = run(&build(0.5).with_entities(&start.entities));
     close_pt(pt(&ok, "bc.end"), [4.0, 0.5], "apex");
-    match sketch::solve(&build(-5.0).with_entities(&start.entities), &SolveOptions::default()) {
+    match sketch::solve(
+        &build(-5.0).with_entities(&start.entities),
+        &SolveOptions::default(),
+    ) {
         Err(SolveError::OrientationChange {
             item,
             kind: FlipKind::ProfileWinding,

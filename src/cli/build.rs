@@ -57,14 +57,21 @@ pub fn run(a: &BuildArgs) -> ExitCode {
         Ok(r) => r,
         Err(e) => {
             eprintln!("error: {e}");
-            return code(if e.file == "--set" { USAGE_OR_IO } else { MODEL_FAILED });
+            return code(if e.file == "--set" {
+                USAGE_OR_IO
+            } else {
+                MODEL_FAILED
+            });
         }
     };
     for f in &regen.features {
         if let Some(e) = &f.error {
             eprintln!("error: {e}");
         } else if f.status == features::FeatureStatus::Skipped {
-            eprintln!("skipped: feature '{}' (an earlier feature of body '{}' failed)", f.id, f.body);
+            eprintln!(
+                "skipped: feature '{}' (an earlier feature of body '{}' failed)",
+                f.id, f.body
+            );
         }
     }
     let report = match build_report(&regen, &tol) {
@@ -90,10 +97,17 @@ pub fn run(a: &BuildArgs) -> ExitCode {
     if report.status != "ok" {
         for p in &report.parts {
             for f in &p.findings {
-                eprintln!("error: {}: part '{}' is invalid: {f}", a.model.display(), p.name);
+                eprintln!(
+                    "error: {}: part '{}' is invalid: {f}",
+                    a.model.display(),
+                    p.name
+                );
             }
         }
-        eprintln!("error: {}: the model failed; no part files written", a.model.display());
+        eprintln!(
+            "error: {}: the model failed; no part files written",
+            a.model.display()
+        );
         return code(MODEL_FAILED);
     }
     for out in &a.out {
@@ -112,9 +126,16 @@ pub fn run(a: &BuildArgs) -> ExitCode {
 }
 
 fn write_output(path: &Path, regen: &features::Regeneration, a: &BuildArgs) -> Result<(), String> {
-    let ext = path.extension().map(|e| e.to_string_lossy().to_ascii_lowercase()).unwrap_or_default();
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase())
+        .unwrap_or_default();
     let n = regen.bodies.len();
-    let names: Vec<String> = regen.bodies.iter().map(|(b, _)| part_name(&regen.name, b, n)).collect();
+    let names: Vec<String> = regen
+        .bodies
+        .iter()
+        .map(|(b, _)| part_name(&regen.name, b, n))
+        .collect();
     match ext.as_str() {
         "stl" => {
             let opts = kernel::tess::TessOptions {
@@ -127,12 +148,19 @@ fn write_output(path: &Path, regen: &features::Regeneration, a: &BuildArgs) -> R
                 meshes.push(kernel::tess::tessellate(body, &opts).map_err(|e| e.to_string())?);
             }
             let mesh = concat(meshes);
-            let so = export::stl::StlOptions { name: regen.name.clone(), ..Default::default() };
+            let so = export::stl::StlOptions {
+                name: regen.name.clone(),
+                ..Default::default()
+            };
             export::stl::write_stl(&mesh, path, &so).map_err(|e| e.to_string())
         }
         _ => {
-            let parts: Vec<export::Part> =
-                regen.bodies.iter().zip(&names).map(|((_, body), name)| export::Part::new(name, body)).collect();
+            let parts: Vec<export::Part> = regen
+                .bodies
+                .iter()
+                .zip(&names)
+                .map(|((_, body), name)| export::Part::new(name, body))
+                .collect();
             let mut opts = export::ExportOptions::default();
             opts.product = Some(regen.name.clone());
             opts.iges_mode = match a.iges_mode {
@@ -146,12 +174,17 @@ fn write_output(path: &Path, regen: &features::Regeneration, a: &BuildArgs) -> R
 
 /// One mesh of several bodies' meshes (one STL per model holds every part).
 fn concat(mut meshes: Vec<kernel::tess::Mesh>) -> kernel::tess::Mesh {
-    let mut out = if meshes.is_empty() { return kernel::tess::Mesh::default() } else { meshes.remove(0) };
+    let mut out = if meshes.is_empty() {
+        return kernel::tess::Mesh::default();
+    } else {
+        meshes.remove(0)
+    };
     for m in meshes {
         let off = out.positions.len() as u32;
         let toff = out.triangles.len();
         out.positions.extend(m.positions);
-        out.triangles.extend(m.triangles.into_iter().map(|t| t.map(|i| i + off)));
+        out.triangles
+            .extend(m.triangles.into_iter().map(|t| t.map(|i| i + off)));
         out.normals.extend(m.normals);
         out.faces.extend(m.faces.into_iter().map(|mut f| {
             f.triangles = f.triangles.start + toff..f.triangles.end + toff;

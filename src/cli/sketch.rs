@@ -41,7 +41,10 @@ fn svg_path(base: &Path, id: &str, several: bool) -> PathBuf {
     if !several {
         return base.to_path_buf();
     }
-    let stem = base.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let stem = base
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
     base.with_file_name(format!("{stem}.{id}.svg"))
 }
 
@@ -50,22 +53,38 @@ pub fn run(a: &SketchArgs) -> ExitCode {
         Ok(m) => m,
         Err(e) => {
             eprintln!("error: {e}");
-            return code(if e.line == 0 { USAGE_OR_IO } else { MODEL_FAILED });
+            return code(if e.line == 0 {
+                USAGE_OR_IO
+            } else {
+                MODEL_FAILED
+            });
         }
     };
     let params = match features::params::evaluate(&model, &a.set) {
         Ok(p) => p,
         Err(e) => {
             eprintln!("error: {e}");
-            return code(if e.file == "--set" { USAGE_OR_IO } else { MODEL_FAILED });
+            return code(if e.file == "--set" {
+                USAGE_OR_IO
+            } else {
+                MODEL_FAILED
+            });
         }
     };
-    let chosen: Vec<_> = model.spec.sketches.iter().filter(|s| a.sketch.as_ref().is_none_or(|id| &s.get_ref().id == id)).collect();
+    let chosen: Vec<_> = model
+        .spec
+        .sketches
+        .iter()
+        .filter(|s| a.sketch.as_ref().is_none_or(|id| &s.get_ref().id == id))
+        .collect();
     if chosen.is_empty() {
         eprintln!(
             "error: {}: no sketch{}",
             a.model.display(),
-            a.sketch.as_ref().map(|s| format!(" named '{s}'")).unwrap_or_default()
+            a.sketch
+                .as_ref()
+                .map(|s| format!(" named '{s}'"))
+                .unwrap_or_default()
         );
         return code(USAGE_OR_IO);
     }
@@ -78,7 +97,12 @@ pub fn run(a: &SketchArgs) -> ExitCode {
             Ok(ev) => ev,
             Err((part, k)) => {
                 let off = features::sketch_geom::part_offset(s, &part);
-                eprintln!("error: {}", model.source.error_at(off, Some(format!("sketch '{}'", spec.id)), k));
+                eprintln!(
+                    "error: {}",
+                    model
+                        .source
+                        .error_at(off, Some(format!("sketch '{}'", spec.id)), k)
+                );
                 failed = true;
                 continue;
             }
@@ -90,11 +114,19 @@ pub fn run(a: &SketchArgs) -> ExitCode {
         };
         if let Err(e) = &result {
             let (line, col) = model.source.line_col(s.span().start);
-            eprintln!("error: {}:{line}:{col}: sketch '{}': {e}", model.source.path, spec.id);
+            eprintln!(
+                "error: {}:{line}:{col}: sketch '{}': {e}",
+                model.source.path, spec.id
+            );
             failed = true;
         }
         let rep = SketchReport::new(&spec.id, &result, &ev.input.entities);
-        println!("sketch {}: {} (dof {})", spec.id, rep.status, rep.dof.map(|d| d.to_string()).unwrap_or_else(|| "-".into()));
+        println!(
+            "sketch {}: {} (dof {})",
+            spec.id,
+            rep.status,
+            rep.dof.map(|d| d.to_string()).unwrap_or_else(|| "-".into())
+        );
         svgs.push((spec.id.clone(), sketch::to_svg(&ev.input, &rep.entities)));
         reports.push(rep);
     }

@@ -5,7 +5,10 @@ use std::path::{Path, PathBuf};
 use std::process::Output;
 
 pub fn recad(args: &[&str]) -> Output {
-    std::process::Command::new(env!("CARGO_BIN_EXE_recad")).args(args).output().expect("spawn recad")
+    std::process::Command::new(env!("CARGO_BIN_EXE_recad"))
+        .args(args)
+        .output()
+        .expect("spawn recad")
 }
 
 pub fn repo() -> PathBuf {
@@ -13,7 +16,12 @@ pub fn repo() -> PathBuf {
 }
 
 pub fn example(name: &str) -> String {
-    repo().join("examples").join(name).join(format!("{name}.toml")).display().to_string()
+    repo()
+        .join("examples")
+        .join(name)
+        .join(format!("{name}.toml"))
+        .display()
+        .to_string()
 }
 
 pub fn stderr(o: &Output) -> String {

@@ -65,7 +65,10 @@ pub fn write_body(g: &mut Iges, body: &Body, extras: &FaceExtras) -> Result<Vec<
         if solid.shells.len() != 1 {
             return Err(crate::ExportError::UnsupportedGeometry {
                 format: "IGES",
-                what: format!("a solid with {} shells (voids) in 186 mode", solid.shells.len()),
+                what: format!(
+                    "a solid with {} shells (voids) in 186 mode",
+                    solid.shells.len()
+                ),
             });
         }
         let outer = solid.shells[0];

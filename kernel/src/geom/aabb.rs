@@ -10,7 +10,10 @@ pub struct Aabb {
 }
 
 impl Aabb {
-    pub const EMPTY: Aabb = Aabb { min: DVec3::INFINITY, max: DVec3::NEG_INFINITY };
+    pub const EMPTY: Aabb = Aabb {
+        min: DVec3::INFINITY,
+        max: DVec3::NEG_INFINITY,
+    };
 
     pub fn from_points<I: IntoIterator<Item = DVec3>>(pts: I) -> Aabb {
         let mut b = Aabb::EMPTY;
@@ -24,14 +27,20 @@ impl Aabb {
         self.max = self.max.max(p);
     }
     pub fn union(&self, o: &Aabb) -> Aabb {
-        Aabb { min: self.min.min(o.min), max: self.max.max(o.max) }
+        Aabb {
+            min: self.min.min(o.min),
+            max: self.max.max(o.max),
+        }
     }
     pub fn is_empty(&self) -> bool {
         self.min.x > self.max.x || self.min.y > self.max.y || self.min.z > self.max.z
     }
     /// The box grown by `d` on every side.
     pub fn inflated(&self, d: f64) -> Aabb {
-        Aabb { min: self.min - DVec3::splat(d), max: self.max + DVec3::splat(d) }
+        Aabb {
+            min: self.min - DVec3::splat(d),
+            max: self.max + DVec3::splat(d),
+        }
     }
     pub fn diagonal(&self) -> f64 {
         if self.is_empty() {

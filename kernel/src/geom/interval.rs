@@ -8,7 +8,10 @@ pub struct Interval {
 }
 
 impl Interval {
-    pub const INFINITE: Interval = Interval { lo: f64::NEG_INFINITY, hi: f64::INFINITY };
+    pub const INFINITE: Interval = Interval {
+        lo: f64::NEG_INFINITY,
+        hi: f64::INFINITY,
+    };
 
     pub const fn new(lo: f64, hi: f64) -> Interval {
         Interval { lo, hi }

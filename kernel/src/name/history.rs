@@ -4,7 +4,9 @@
 use super::{EdgeName, FaceName, VertexName};
 
 /// A name of any kind of entity.
-#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
 pub enum EntityName {
     Face(FaceName),
     Edge(EdgeName),
@@ -25,9 +27,15 @@ impl std::fmt::Display for EntityName {
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Evolution {
     /// A new entity, generated from a source (a sketch entity id, or an input entity's name).
-    Generated { from: Option<String>, to: EntityName },
+    Generated {
+        from: Option<String>,
+        to: EntityName,
+    },
     /// An input entity that survives as one or more (split) entities.
-    Modified { from: EntityName, to: Vec<EntityName> },
+    Modified {
+        from: EntityName,
+        to: Vec<EntityName>,
+    },
     /// An input entity that no longer exists.
     Deleted { from: EntityName },
 }

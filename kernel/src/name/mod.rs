@@ -14,7 +14,9 @@ pub use history::{EntityName, Evolution, History};
 use std::fmt;
 
 /// The persistent name of a face.
-#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
 pub struct FaceName {
     /// The feature that created the face (`pad1`, `rev2`, `box1`).
     pub feature: String,
@@ -28,10 +30,18 @@ pub struct FaceName {
 
 impl FaceName {
     pub fn new(feature: &str, role: &str) -> FaceName {
-        FaceName { feature: feature.to_string(), role: role.to_string(), source: None, ordinal: 0 }
+        FaceName {
+            feature: feature.to_string(),
+            role: role.to_string(),
+            source: None,
+            ordinal: 0,
+        }
     }
     pub fn with_source(feature: &str, role: &str, source: &str) -> FaceName {
-        FaceName { source: Some(source.to_string()), ..FaceName::new(feature, role) }
+        FaceName {
+            source: Some(source.to_string()),
+            ..FaceName::new(feature, role)
+        }
     }
     pub fn with_ordinal(mut self, ordinal: u32) -> FaceName {
         self.ordinal = ordinal;
@@ -54,7 +64,9 @@ impl fmt::Display for FaceName {
 
 /// The persistent name of an edge: the two faces it separates (sorted; equal for a seam or a
 /// pole) and an ordinal among edges between the same faces.
-#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
 pub struct EdgeName {
     pub faces: [FaceName; 2],
     pub ordinal: u32,
@@ -71,7 +83,9 @@ impl fmt::Display for EdgeName {
 }
 
 /// The persistent name of a vertex: the sorted set of faces around it and an ordinal.
-#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
 pub struct VertexName {
     pub faces: Vec<FaceName>,
     pub ordinal: u32,

@@ -53,7 +53,10 @@ impl Extent {
             if v.is_finite() {
                 Ok(v)
             } else {
-                Err(KernelError::InvalidParameter { what, value: format!("{v}") })
+                Err(KernelError::InvalidParameter {
+                    what,
+                    value: format!("{v}"),
+                })
             }
         };
         match *self {
@@ -68,9 +71,10 @@ impl Extent {
                 }
                 Ok((-0.5 * t, 0.5 * t))
             }
-            Extent::TwoSided { forward, backward } => {
-                Ok((-finite("extrude backward distance", backward)?, finite("extrude forward distance", forward)?))
-            }
+            Extent::TwoSided { forward, backward } => Ok((
+                -finite("extrude backward distance", backward)?,
+                finite("extrude forward distance", forward)?,
+            )),
         }
     }
 }
@@ -99,7 +103,12 @@ impl Extent {
 /// assert!(body.names.faces.iter().any(|n| n.to_string() == "pad1.side(sk1.c1)"));
 /// # Ok::<(), kernel::KernelError>(())
 /// ```
-pub fn extrude(feature: &str, profile: &Profile, extent: Extent, tol: &Tolerance) -> Result<(Body, History)> {
+pub fn extrude(
+    feature: &str,
+    profile: &Profile,
+    extent: Extent,
+    tol: &Tolerance,
+) -> Result<(Body, History)> {
     extrude_along(feature, profile, profile.plane.z, extent, tol)
 }
 
@@ -119,9 +128,11 @@ pub fn extrude_along(
     let valid = validate(profile, tol)?;
     let p = valid.profile();
     let f = p.plane;
-    let dir = direction
-        .try_normalize()
-        .ok_or_else(|| KernelError::Degenerate(format!("extrude direction {direction} of feature {feature}")))?;
+    let dir = direction.try_normalize().ok_or_else(|| {
+        KernelError::Degenerate(format!(
+            "extrude direction {direction} of feature {feature}"
+        ))
+    })?;
     let cos = dir.dot(f.z);
     if cos.abs() <= tol.angular {
         return Err(KernelError::Degenerate(format!(
@@ -148,18 +159,27 @@ pub fn extrude_along(
     // tolerance: then sweep exactly along the normal, and arcs become cylinders.
     let upright = d.cross(f.z).length() * start.abs().max(end.abs()) <= tol.linear;
     let d = if upright { f.z } else { d };
-    let (v0, v1, low_is_start) = if start < end { (start, end, true) } else { (end, start, false) };
+    let (v0, v1, low_is_start) = if start < end {
+        (start, end, true)
+    } else {
+        (end, start, false)
+    };
     let cap_start = FaceName::new(feature, "cap_start");
     let cap_end = FaceName::new(feature, "cap_end");
-    let (low_name, high_name) = if low_is_start { (cap_start, cap_end) } else { (cap_end, cap_start) };
+    let (low_name, high_name) = if low_is_start {
+        (cap_start, cap_end)
+    } else {
+        (cap_end, cap_start)
+    };
 
     let mut b = Body::new();
     let shell = b.topo.add_shell();
     let mut edge_source: Vec<Option<String>> = Vec::new();
-    let mut add_edge = |b: &mut Body, c: Curve, r: Interval, s: VertexId, e: VertexId, src: Option<String>| {
-        edge_source.push(src);
-        b.add_edge(c, r, s, e, tol.linear)
-    };
+    let mut add_edge =
+        |b: &mut Body, c: Curve, r: Interval, s: VertexId, e: VertexId, src: Option<String>| {
+            edge_source.push(src);
+            b.add_edge(c, r, s, e, tol.linear)
+        };
 
     struct LoopEdges {
         bottom: Vec<EdgeId>,
@@ -171,24 +191,55 @@ pub fn extrude_along(
         let n = lp.segments.len();
         let mut curves = Vec::with_capacity(n);
         for s in &lp.segments {
-            let lifted =
-                lift(&f, s).ok_or_else(|| KernelError::Internal(format!("segment {} lifted to nothing", s.source)))?;
+            let lifted = lift(&f, s).ok_or_else(|| {
+                KernelError::Internal(format!("segment {} lifted to nothing", s.source))
+            })?;
             curves.push(lifted);
         }
         let q: Vec<DVec3> = curves.iter().map(|(c, r)| c.point(r.lo)).collect();
-        let vb: Vec<VertexId> = q.iter().map(|&x| b.add_vertex(x + d * v0, tol.linear)).collect();
-        let vt: Vec<VertexId> = q.iter().map(|&x| b.add_vertex(x + d * v1, tol.linear)).collect();
+        let vb: Vec<VertexId> = q
+            .iter()
+            .map(|&x| b.add_vertex(x + d * v0, tol.linear))
+            .collect();
+        let vt: Vec<VertexId> = q
+            .iter()
+            .map(|&x| b.add_vertex(x + d * v1, tol.linear))
+            .collect();
         let lateral: Vec<EdgeId> = (0..n)
             .map(|k| {
-                add_edge(&mut b, Curve::Line(Line { origin: q[k], dir: d }), Interval::new(v0, v1), vb[k], vt[k], None)
+                add_edge(
+                    &mut b,
+                    Curve::Line(Line {
+                        origin: q[k],
+                        dir: d,
+                    }),
+                    Interval::new(v0, v1),
+                    vb[k],
+                    vt[k],
+                    None,
+                )
             })
             .collect();
         let mut bottom = Vec::with_capacity(n);
         let mut top = Vec::with_capacity(n);
         for (k, (c, r)) in curves.iter().enumerate() {
             let src = Some(lp.segments[k].source.clone());
-            bottom.push(add_edge(&mut b, translated(c, d * v0), *r, vb[k], vb[(k + 1) % n], src.clone()));
-            top.push(add_edge(&mut b, translated(c, d * v1), *r, vt[k], vt[(k + 1) % n], src));
+            bottom.push(add_edge(
+                &mut b,
+                translated(c, d * v0),
+                *r,
+                vb[k],
+                vb[(k + 1) % n],
+                src.clone(),
+            ));
+            top.push(add_edge(
+                &mut b,
+                translated(c, d * v1),
+                *r,
+                vt[k],
+                vt[(k + 1) % n],
+                src,
+            ));
         }
         for (k, (c, r)) in curves.iter().enumerate() {
             let seg = &lp.segments[k];
@@ -198,13 +249,18 @@ pub fn extrude_along(
             let (l_start, l_end) = (lateral[k], lateral[(k + 1) % n]);
             let side = side_face(c, *r, d, upright)?;
             let pc = |e: EdgeId, b: &Body| match &side.surface {
-                Surface::Plane(pl) => b.edges[e.index()].curve.as_ref().map(|c| pcurve::on_plane(pl, c)),
+                Surface::Plane(pl) => b.edges[e.index()]
+                    .curve
+                    .as_ref()
+                    .map(|c| pcurve::on_plane(pl, c)),
                 _ => None,
             };
             let uses = match &side.surface {
                 Surface::Plane(_) => {
-                    let get =
-                        |e: EdgeId| pc(e, &b).ok_or_else(|| KernelError::Internal("side edge without curve".into()));
+                    let get = |e: EdgeId| {
+                        pc(e, &b)
+                            .ok_or_else(|| KernelError::Internal("side edge without curve".into()))
+                    };
                     vec![
                         (bottom[k], false, get(bottom[k])?),
                         (l_end, false, get(l_end)?),
@@ -215,10 +271,26 @@ pub fn extrude_along(
                 _ => {
                     let (s, off) = (side.u_scale, side.u_offset);
                     vec![
-                        (bottom[k], false, Curve2::line(DVec2::new(off, v0), DVec2::new(s, 0.0))),
-                        (l_end, false, Curve2::line(DVec2::new(s * r.hi + off, 0.0), DVec2::Y)),
-                        (top[k], true, Curve2::line(DVec2::new(off, v1), DVec2::new(s, 0.0))),
-                        (l_start, true, Curve2::line(DVec2::new(s * r.lo + off, 0.0), DVec2::Y)),
+                        (
+                            bottom[k],
+                            false,
+                            Curve2::line(DVec2::new(off, v0), DVec2::new(s, 0.0)),
+                        ),
+                        (
+                            l_end,
+                            false,
+                            Curve2::line(DVec2::new(s * r.hi + off, 0.0), DVec2::Y),
+                        ),
+                        (
+                            top[k],
+                            true,
+                            Curve2::line(DVec2::new(off, v1), DVec2::new(s, 0.0)),
+                        ),
+                        (
+                            l_start,
+                            true,
+                            Curve2::line(DVec2::new(s * r.lo + off, 0.0), DVec2::Y),
+                        ),
                     ]
                 }
             };
@@ -229,12 +301,28 @@ pub fn extrude_along(
     }
 
     // Caps: the top agrees with the sketch plane's normal, the bottom faces the other way.
-    let top_plane = Plane { frame: Frame { origin: f.origin + d * v1, ..f } };
-    let bot_plane = Plane { frame: Frame { origin: f.origin + d * v0, x: f.x, y: -f.y, z: -f.z } };
+    let top_plane = Plane {
+        frame: Frame {
+            origin: f.origin + d * v1,
+            ..f
+        },
+    };
+    let bot_plane = Plane {
+        frame: Frame {
+            origin: f.origin + d * v0,
+            x: f.x,
+            y: -f.y,
+            z: -f.z,
+        },
+    };
     let cap = |b: &mut Body, plane: Plane, name: FaceName, low: bool| -> Result<()> {
         let face = b.add_face(shell, Surface::Plane(plane), false, name);
         for le in &loops_edges {
-            let es: Vec<EdgeId> = if low { le.bottom.iter().rev().copied().collect() } else { le.top.clone() };
+            let es: Vec<EdgeId> = if low {
+                le.bottom.iter().rev().copied().collect()
+            } else {
+                le.top.clone()
+            };
             let mut uses = Vec::with_capacity(es.len());
             for e in es {
                 let c = b.edges[e.index()]
@@ -258,7 +346,10 @@ pub fn extrude_along(
         h.generated(from, EntityName::Face(n.clone()));
     }
     for (i, n) in b.names.edges.iter().enumerate() {
-        h.generated(edge_source.get(i).cloned().flatten(), EntityName::Edge(n.clone()));
+        h.generated(
+            edge_source.get(i).cloned().flatten(),
+            EntityName::Edge(n.clone()),
+        );
     }
     for n in &b.names.vertices {
         h.generated(None, EntityName::Vertex(n.clone()));
@@ -281,26 +372,47 @@ fn side_face(c: &Curve, r: Interval, d: DVec3, upright: bool) -> Result<Side> {
             let y = (d - l.dir * d.dot(l.dir))
                 .try_normalize()
                 .ok_or_else(|| KernelError::Internal("side plane along the sweep".into()))?;
-            let frame = Frame { origin: l.origin, x: l.dir, y, z: l.dir.cross(y) };
-            Ok(Side { surface: Surface::Plane(Plane { frame }), reversed: false, u_scale: 1.0, u_offset: 0.0 })
+            let frame = Frame {
+                origin: l.origin,
+                x: l.dir,
+                y,
+                z: l.dir.cross(y),
+            };
+            Ok(Side {
+                surface: Surface::Plane(Plane { frame }),
+                reversed: false,
+                u_scale: 1.0,
+                u_offset: 0.0,
+            })
         }
         Curve::Circle(k) if upright => {
             // Axis along the sweep, x at the arc's parameter origin; the arc runs with u when it
             // turns counter-clockwise about the sweep, against it otherwise.
             let x = k.frame.x;
-            let frame = Frame { origin: k.frame.origin, x, y: d.cross(x), z: d };
+            let frame = Frame {
+                origin: k.frame.origin,
+                x,
+                y: d.cross(x),
+                z: d,
+            };
             let s = if k.frame.z.dot(d) > 0.0 { 1.0 } else { -1.0 };
             let lo = (s * r.lo).min(s * r.hi);
             let off = -(lo / TAU).floor() * TAU;
             Ok(Side {
-                surface: Surface::Cylinder(Cylinder { frame, radius: k.radius }),
+                surface: Surface::Cylinder(Cylinder {
+                    frame,
+                    radius: k.radius,
+                }),
                 reversed: s < 0.0,
                 u_scale: s,
                 u_offset: off,
             })
         }
         _ => Ok(Side {
-            surface: Surface::Extrusion(Extrusion { curve: Box::new(c.clone()), dir: d }),
+            surface: Surface::Extrusion(Extrusion {
+                curve: Box::new(c.clone()),
+                dir: d,
+            }),
             reversed: false,
             u_scale: 1.0,
             u_offset: 0.0,

@@ -8,9 +8,9 @@
 //! - `pcurve`: exact pcurves of curves lying on planes (shared by every builder).
 
 pub mod pcurve;
-pub mod profile;
 pub mod primitives;
 pub mod primitives_round;
+pub mod profile;
 pub mod revolve;
 // extrude, profile validation, transforms (engineer: extrude)
 pub mod extrude;
@@ -21,10 +21,10 @@ pub mod sweep_util;
 pub mod transform;
 pub mod uv_map;
 
-pub use primitives::{make_box, make_cylinder};
-pub use profile::{Profile, ProfileLoop, ProfileSegment};
-pub use primitives_round::{make_cone, make_sphere, make_torus};
-pub use revolve::{revolve, Angle, Axis};
 pub use extrude::{extrude, extrude_along, Extent};
+pub use primitives::{make_box, make_cylinder};
+pub use primitives_round::{make_cone, make_sphere, make_torus};
+pub use profile::{Profile, ProfileLoop, ProfileSegment};
 pub use profile_check::{validate, ValidProfile};
+pub use revolve::{revolve, Angle, Axis};
 pub use transform::{mirror, rotate, transformed, translate};

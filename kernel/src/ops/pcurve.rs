@@ -15,7 +15,10 @@ pub fn on_plane(plane: &Plane, curve: &Curve) -> Curve2 {
     };
     let vec = |d: glam::DVec3| DVec2::new(d.dot(f.x), d.dot(f.y));
     match curve {
-        Curve::Line(l) => Curve2::Line { origin: uv(l.origin), dir: vec(l.dir) },
+        Curve::Line(l) => Curve2::Line {
+            origin: uv(l.origin),
+            dir: vec(l.dir),
+        },
         Curve::Circle(c) => Curve2::Circle {
             center: uv(c.frame.origin),
             x: vec(c.frame.x),

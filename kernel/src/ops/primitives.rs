@@ -16,7 +16,10 @@ use crate::Tolerance;
 
 fn positive(what: &'static str, v: f64, tol: &Tolerance) -> Result<()> {
     if !v.is_finite() || v <= tol.linear {
-        return Err(KernelError::InvalidParameter { what, value: format!("{v}") });
+        return Err(KernelError::InvalidParameter {
+            what,
+            value: format!("{v}"),
+        });
     }
     Ok(())
 }
@@ -26,12 +29,20 @@ fn positive(what: &'static str, v: f64, tol: &Tolerance) -> Result<()> {
 ///
 /// # Errors
 /// `InvalidParameter` when a size is not finite or not larger than the linear tolerance.
-pub fn make_box(feature: &str, corner: DVec3, size: DVec3, tol: &Tolerance) -> Result<(Body, History)> {
+pub fn make_box(
+    feature: &str,
+    corner: DVec3,
+    size: DVec3,
+    tol: &Tolerance,
+) -> Result<(Body, History)> {
     positive("box size x", size.x, tol)?;
     positive("box size y", size.y, tol)?;
     positive("box size z", size.z, tol)?;
     if !corner.is_finite() {
-        return Err(KernelError::InvalidParameter { what: "box corner", value: format!("{corner}") });
+        return Err(KernelError::InvalidParameter {
+            what: "box corner",
+            value: format!("{corner}"),
+        });
     }
     // Corner i has bits (x, y, z) = (i & 1, i & 2, i & 4).
     let p = |i: usize| {
@@ -57,9 +68,19 @@ pub fn make_box(feature: &str, corner: DVec3, size: DVec3, tol: &Tolerance) -> R
     let shell = body.topo.add_shell();
     for (role, normal, c) in faces {
         let x = (p(c[1]) - p(c[0])).normalize();
-        let frame = Frame { origin: p(c[0]), x, y: normal.cross(x), z: normal };
+        let frame = Frame {
+            origin: p(c[0]),
+            x,
+            y: normal.cross(x),
+            z: normal,
+        };
         let plane = Plane { frame };
-        let face = body.add_face(shell, Surface::Plane(plane), false, FaceName::new(feature, role));
+        let face = body.add_face(
+            shell,
+            Surface::Plane(plane),
+            false,
+            FaceName::new(feature, role),
+        );
         let mut uses = Vec::with_capacity(4);
         for k in 0..4 {
             let (a, b) = (c[k], c[(k + 1) % 4]);
@@ -68,9 +89,18 @@ pub fn make_box(feature: &str, corner: DVec3, size: DVec3, tol: &Tolerance) -> R
                 let (s, t) = key;
                 let line = Line::through(p(s), p(t)).expect("box corners are distinct");
                 let len = p(s).distance(p(t));
-                body.add_edge(Curve::Line(line), Interval::new(0.0, len), verts[s], verts[t], tol.linear)
+                body.add_edge(
+                    Curve::Line(line),
+                    Interval::new(0.0, len),
+                    verts[s],
+                    verts[t],
+                    tol.linear,
+                )
             });
-            let curve = body.edges[e.index()].curve.clone().expect("box edges have curves");
+            let curve = body.edges[e.index()]
+                .curve
+                .clone()
+                .expect("box edges have curves");
             uses.push((e, a != key.0, pcurve::on_plane(&plane, &curve)));
         }
         body.add_loop(face, uses);
@@ -87,21 +117,42 @@ pub fn make_box(feature: &str, corner: DVec3, size: DVec3, tol: &Tolerance) -> R
 ///
 /// # Errors
 /// `InvalidParameter` when the radius or height is not finite or not positive.
-pub fn make_cylinder(feature: &str, frame: Frame, radius: f64, height: f64, tol: &Tolerance) -> Result<(Body, History)> {
+pub fn make_cylinder(
+    feature: &str,
+    frame: Frame,
+    radius: f64,
+    height: f64,
+    tol: &Tolerance,
+) -> Result<(Body, History)> {
     positive("cylinder radius", radius, tol)?;
     positive("cylinder height", height, tol)?;
     let f = frame;
     let mut body = Body::new();
-    let top_frame = Frame { origin: f.origin + f.z * height, ..f };
+    let top_frame = Frame {
+        origin: f.origin + f.z * height,
+        ..f
+    };
     let v0 = body.add_vertex(f.origin + f.x * radius, tol.linear);
     let v1 = body.add_vertex(top_frame.origin + f.x * radius, tol.linear);
     let full = Interval::new(0.0, TAU);
     let bottom_c = Circle { frame: f, radius };
-    let top_c = Circle { frame: top_frame, radius };
+    let top_c = Circle {
+        frame: top_frame,
+        radius,
+    };
     let e_bot = body.add_edge(Curve::Circle(bottom_c), full, v0, v0, tol.linear);
     let e_top = body.add_edge(Curve::Circle(top_c), full, v1, v1, tol.linear);
-    let seam = Line { origin: f.origin + f.x * radius, dir: f.z };
-    let e_seam = body.add_edge(Curve::Line(seam), Interval::new(0.0, height), v0, v1, tol.linear);
+    let seam = Line {
+        origin: f.origin + f.x * radius,
+        dir: f.z,
+    };
+    let e_seam = body.add_edge(
+        Curve::Line(seam),
+        Interval::new(0.0, height),
+        v0,
+        v1,
+        tol.linear,
+    );
 
     let shell = body.topo.add_shell();
     let cyl = Surface::Cylinder(Cylinder { frame: f, radius });
@@ -115,12 +166,43 @@ pub fn make_cylinder(feature: &str, frame: Frame, radius: f64, height: f64, tol:
             (e_seam, true, Curve2::line(DVec2::ZERO, DVec2::Y)),
         ],
     );
-    let bot_plane = Plane { frame: Frame { origin: f.origin, x: f.x, y: -f.y, z: -f.z } };
-    let bottom = body.add_face(shell, Surface::Plane(bot_plane), false, FaceName::new(feature, "bottom"));
-    body.add_loop(bottom, vec![(e_bot, true, pcurve::on_plane(&bot_plane, &Curve::Circle(bottom_c)))]);
+    let bot_plane = Plane {
+        frame: Frame {
+            origin: f.origin,
+            x: f.x,
+            y: -f.y,
+            z: -f.z,
+        },
+    };
+    let bottom = body.add_face(
+        shell,
+        Surface::Plane(bot_plane),
+        false,
+        FaceName::new(feature, "bottom"),
+    );
+    body.add_loop(
+        bottom,
+        vec![(
+            e_bot,
+            true,
+            pcurve::on_plane(&bot_plane, &Curve::Circle(bottom_c)),
+        )],
+    );
     let top_plane = Plane { frame: top_frame };
-    let top = body.add_face(shell, Surface::Plane(top_plane), false, FaceName::new(feature, "top"));
-    body.add_loop(top, vec![(e_top, false, pcurve::on_plane(&top_plane, &Curve::Circle(top_c)))]);
+    let top = body.add_face(
+        shell,
+        Surface::Plane(top_plane),
+        false,
+        FaceName::new(feature, "top"),
+    );
+    body.add_loop(
+        top,
+        vec![(
+            e_top,
+            false,
+            pcurve::on_plane(&top_plane, &Curve::Circle(top_c)),
+        )],
+    );
     body.topo.add_solid(vec![shell]);
     body.assign_derived_names();
     let h = History::all_generated(&body);
@@ -133,15 +215,25 @@ mod tests {
 
     #[test]
     fn box_counts_and_names() {
-        let (b, _) = make_box("box1", DVec3::ZERO, DVec3::new(1.0, 2.0, 3.0), &Tolerance::default()).unwrap();
-        assert_eq!((b.face_count(), b.edge_count(), b.vertex_count()), (6, 12, 8));
+        let (b, _) = make_box(
+            "box1",
+            DVec3::ZERO,
+            DVec3::new(1.0, 2.0, 3.0),
+            &Tolerance::default(),
+        )
+        .unwrap();
+        assert_eq!(
+            (b.face_count(), b.edge_count(), b.vertex_count()),
+            (6, 12, 8)
+        );
         // Every edge is used twice with opposite senses.
         for e in b.topo.edge_ids() {
             let cs = &b.topo.edge(e).coedges;
             assert_eq!(cs.len(), 2);
             assert_ne!(b.topo.coedge(cs[0]).reversed, b.topo.coedge(cs[1]).reversed);
         }
-        let names: std::collections::BTreeSet<String> = b.names.edges.iter().map(|n| n.to_string()).collect();
+        let names: std::collections::BTreeSet<String> =
+            b.names.edges.iter().map(|n| n.to_string()).collect();
         assert_eq!(names.len(), 12);
         assert!(names.contains("edge[box1.xmin|box1.ymin]"));
     }

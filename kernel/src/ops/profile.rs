@@ -53,14 +53,45 @@ impl ProfileSegment {
         let (curve, range) = match &self.curve {
             Curve2::Line { origin, dir } => {
                 // p(t) = o + t d; q(s) = p(lo + hi - s) = (o + (lo + hi) d) - s d.
-                (Curve2::Line { origin: *origin + (lo + hi) * *dir, dir: -*dir }, self.range)
+                (
+                    Curve2::Line {
+                        origin: *origin + (lo + hi) * *dir,
+                        dir: -*dir,
+                    },
+                    self.range,
+                )
             }
-            Curve2::Circle { center, x, y, radius } => {
+            Curve2::Circle {
+                center,
+                x,
+                y,
+                radius,
+            } => {
                 // Flip y and negate t: q(s) = c + r (cos s x - sin s y) equals p(-s).
-                (Curve2::Circle { center: *center, x: *x, y: -*y, radius: *radius }, Interval::new(-hi, -lo))
+                (
+                    Curve2::Circle {
+                        center: *center,
+                        x: *x,
+                        y: -*y,
+                        radius: *radius,
+                    },
+                    Interval::new(-hi, -lo),
+                )
             }
-            Curve2::Ellipse { center, x, y, major, minor } => (
-                Curve2::Ellipse { center: *center, x: *x, y: -*y, major: *major, minor: *minor },
+            Curve2::Ellipse {
+                center,
+                x,
+                y,
+                major,
+                minor,
+            } => (
+                Curve2::Ellipse {
+                    center: *center,
+                    x: *x,
+                    y: -*y,
+                    major: *major,
+                    minor: *minor,
+                },
                 Interval::new(-hi, -lo),
             ),
             Curve2::Nurbs(n) => {
@@ -74,19 +105,33 @@ impl ProfileSegment {
                     }
                 }
                 let ctrl = n.ctrl.iter().rev().copied().collect();
-                let weights = n.weights.as_ref().map(|w| w.iter().rev().copied().collect());
-                let c = crate::geom::nurbs::NurbsCurveG { degree: n.degree, knots, ctrl, weights };
+                let weights = n
+                    .weights
+                    .as_ref()
+                    .map(|w| w.iter().rev().copied().collect());
+                let c = crate::geom::nurbs::NurbsCurveG {
+                    degree: n.degree,
+                    knots,
+                    ctrl,
+                    weights,
+                };
                 (Curve2::Nurbs(c), Interval::new(a + b - hi, a + b - lo))
             }
         };
-        ProfileSegment { source: self.source.clone(), curve, range }
+        ProfileSegment {
+            source: self.source.clone(),
+            curve,
+            range,
+        }
     }
 }
 
 impl ProfileLoop {
     /// The loop traversed the other way (segments in reverse order, each reversed).
     pub fn reversed(&self) -> ProfileLoop {
-        ProfileLoop { segments: self.segments.iter().rev().map(|s| s.reversed()).collect() }
+        ProfileLoop {
+            segments: self.segments.iter().rev().map(|s| s.reversed()).collect(),
+        }
     }
 }
 
@@ -120,7 +165,13 @@ mod tests {
         });
         check_reversal(&ProfileSegment {
             source: "e1".into(),
-            curve: Curve2::Ellipse { center: DVec2::ZERO, x: DVec2::Y, y: -DVec2::X, major: 3.0, minor: 1.0 },
+            curve: Curve2::Ellipse {
+                center: DVec2::ZERO,
+                x: DVec2::Y,
+                y: -DVec2::X,
+                major: 3.0,
+                minor: 1.0,
+            },
             range: Interval::new(-1.0, 1.0),
         });
     }

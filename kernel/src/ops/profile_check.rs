@@ -35,13 +35,22 @@ pub enum ProfileDefect {
     /// A segment's curve is malformed (non-finite, zero radius, axes not orthonormal, bad
     /// knot vector, range outside the curve's domain).
     #[error("segment {source_id} is malformed: {why}")]
-    BadCurve { source_id: String, why: &'static str },
+    BadCurve {
+        source_id: String,
+        why: &'static str,
+    },
     /// A segment is shorter than the linear tolerance.
     #[error("segment {source_id} has zero length")]
     ZeroLength { source_id: String },
     /// A loop is not closed: `after` ends `gap` mm away from where `before` starts.
-    #[error("profile is open: gap of {gap:e} mm between the end of {after} and the start of {before}")]
-    Open { after: String, before: String, gap: f64 },
+    #[error(
+        "profile is open: gap of {gap:e} mm between the end of {after} and the start of {before}"
+    )]
+    Open {
+        after: String,
+        before: String,
+        gap: f64,
+    },
     /// A closed segment (a full circle) shares its loop with other segments.
     #[error("closed segment {source_id} must be alone in its loop")]
     ClosedSegmentInChain { source_id: String },
@@ -97,7 +106,10 @@ impl ValidProfile {
 /// [`KernelError::BadProfile`] with the profile id and the [`ProfileDefect`] as the reason;
 /// use [`check`] to get the typed defect.
 pub fn validate(profile: &Profile, tol: &Tolerance) -> Result<ValidProfile, KernelError> {
-    check(profile, tol).map_err(|d| KernelError::BadProfile { profile: profile.id.clone(), reason: d.to_string() })
+    check(profile, tol).map_err(|d| KernelError::BadProfile {
+        profile: profile.id.clone(),
+        reason: d.to_string(),
+    })
 }
 
 /// Like [`validate`], returning the typed defect.
@@ -106,7 +118,9 @@ pub fn validate(profile: &Profile, tol: &Tolerance) -> Result<ValidProfile, Kern
 /// The first [`ProfileDefect`] found, in the order listed in the module docs.
 pub fn check(profile: &Profile, tol: &Tolerance) -> Result<ValidProfile, ProfileDefect> {
     check_plane(profile, tol)?;
-    let loops: Vec<&ProfileLoop> = std::iter::once(&profile.outer).chain(profile.holes.iter()).collect();
+    let loops: Vec<&ProfileLoop> = std::iter::once(&profile.outer)
+        .chain(profile.holes.iter())
+        .collect();
     for (k, lp) in loops.iter().enumerate() {
         if lp.segments.is_empty() {
             return Err(ProfileDefect::EmptyLoop { loop_index: k });
@@ -131,15 +145,26 @@ pub fn check(profile: &Profile, tol: &Tolerance) -> Result<ValidProfile, Profile
             return Err(ProfileDefect::ZeroArea { loop_index: k });
         }
         let want_ccw = k == 0;
-        let l = if (a > 0.0) == want_ccw { (*lp).clone() } else { lp.reversed() };
+        let l = if (a > 0.0) == want_ccw {
+            (*lp).clone()
+        } else {
+            lp.reversed()
+        };
         normalised.push(l);
         areas.push(a.abs());
     }
     check_nesting(&normalised)?;
     let mut it = normalised.into_iter();
-    let outer = it.next().ok_or(ProfileDefect::EmptyLoop { loop_index: 0 })?;
+    let outer = it
+        .next()
+        .ok_or(ProfileDefect::EmptyLoop { loop_index: 0 })?;
     Ok(ValidProfile {
-        profile: Profile { id: profile.id.clone(), plane: profile.plane, outer, holes: it.collect() },
+        profile: Profile {
+            id: profile.id.clone(),
+            plane: profile.plane,
+            outer,
+            holes: it.collect(),
+        },
         outer_area: areas[0],
         hole_areas: areas[1..].to_vec(),
     })
@@ -161,13 +186,20 @@ fn check_plane(profile: &Profile, tol: &Tolerance) -> Result<(), ProfileDefect> 
 }
 
 fn check_curve(s: &ProfileSegment, tol: &Tolerance) -> Result<(), ProfileDefect> {
-    let bad = |why| Err(ProfileDefect::BadCurve { source_id: s.source.clone(), why });
+    let bad = |why| {
+        Err(ProfileDefect::BadCurve {
+            source_id: s.source.clone(),
+            why,
+        })
+    };
     let r = s.range;
     if !(r.lo.is_finite() && r.hi.is_finite()) || r.hi <= r.lo {
         return bad("range is empty or not finite");
     }
     let ortho = |x: DVec2, y: DVec2| {
-        (x.length() - 1.0).abs() <= tol.linear && (y.length() - 1.0).abs() <= tol.linear && x.dot(y).abs() <= tol.linear
+        (x.length() - 1.0).abs() <= tol.linear
+            && (y.length() - 1.0).abs() <= tol.linear
+            && x.dot(y).abs() <= tol.linear
     };
     let tau = std::f64::consts::TAU;
     match &s.curve {
@@ -176,7 +208,12 @@ fn check_curve(s: &ProfileSegment, tol: &Tolerance) -> Result<(), ProfileDefect>
                 return bad("line is not finite");
             }
         }
-        Curve2::Circle { center, x, y, radius } => {
+        Curve2::Circle {
+            center,
+            x,
+            y,
+            radius,
+        } => {
             if !center.is_finite() || !radius.is_finite() || *radius <= tol.linear {
                 return bad("circle radius is not positive");
             }
@@ -191,7 +228,13 @@ fn check_curve(s: &ProfileSegment, tol: &Tolerance) -> Result<(), ProfileDefect>
                 });
             }
         }
-        Curve2::Ellipse { center, x, y, major, minor } => {
+        Curve2::Ellipse {
+            center,
+            x,
+            y,
+            major,
+            minor,
+        } => {
             if !(center.is_finite() && major.is_finite() && minor.is_finite())
                 || *major <= tol.linear
                 || *minor <= tol.linear
@@ -210,7 +253,10 @@ fn check_curve(s: &ProfileSegment, tol: &Tolerance) -> Result<(), ProfileDefect>
             }
         }
         Curve2::Nurbs(n) => {
-            if n.degree == 0 || n.ctrl.len() <= n.degree || n.knots.len() != n.ctrl.len() + n.degree + 1 {
+            if n.degree == 0
+                || n.ctrl.len() <= n.degree
+                || n.knots.len() != n.ctrl.len() + n.degree + 1
+            {
                 return bad("knot vector length does not match control points and degree");
             }
             if n.knots.iter().any(|k| !k.is_finite()) || n.knots.windows(2).any(|w| w[1] < w[0]) {
@@ -231,7 +277,9 @@ fn check_curve(s: &ProfileSegment, tol: &Tolerance) -> Result<(), ProfileDefect>
         }
     }
     if pg::length(s) <= tol.linear {
-        return Err(ProfileDefect::ZeroLength { source_id: s.source.clone() });
+        return Err(ProfileDefect::ZeroLength {
+            source_id: s.source.clone(),
+        });
     }
     Ok(())
 }
@@ -241,7 +289,9 @@ fn check_closed(lp: &ProfileLoop, tol: &Tolerance) -> Result<(), ProfileDefect> 
     if n > 1 {
         for s in &lp.segments {
             if s.start().distance(s.end()) <= tol.linear {
-                return Err(ProfileDefect::ClosedSegmentInChain { source_id: s.source.clone() });
+                return Err(ProfileDefect::ClosedSegmentInChain {
+                    source_id: s.source.clone(),
+                });
             }
         }
     }
@@ -249,7 +299,11 @@ fn check_closed(lp: &ProfileLoop, tol: &Tolerance) -> Result<(), ProfileDefect> 
         let (a, b) = (&lp.segments[i], &lp.segments[(i + 1) % n]);
         let gap = a.end().distance(b.start());
         if gap > tol.linear {
-            return Err(ProfileDefect::Open { after: a.source.clone(), before: b.source.clone(), gap });
+            return Err(ProfileDefect::Open {
+                after: a.source.clone(),
+                before: b.source.clone(),
+                gap,
+            });
         }
     }
     Ok(())
@@ -310,7 +364,11 @@ fn check_intersections(loops: &[ProfileLoop], tol: &Tolerance) -> Result<(), Pro
     // Contacts of adjacent pieces count as their joint within this radius: tangent joints
     // (arc into line, B-spline pieces) are double roots, located only to about
     // sqrt(tol * size) along the common tangent.
-    let size = loops.iter().flat_map(|l| l.segments.iter()).map(pg::length).fold(0.0, f64::max);
+    let size = loops
+        .iter()
+        .flat_map(|l| l.segments.iter())
+        .map(pg::length)
+        .fold(0.0, f64::max);
     let joint_radius = (10.0 * tol.linear).max((tol.linear * size).sqrt());
     // Bounding boxes to skip far pairs (sampled, inflated by the chord bound).
     let boxes: Vec<(DVec2, DVec2)> = ps.iter().map(|p| seg_box(&p.seg)).collect();
@@ -354,7 +412,11 @@ fn seg_box(s: &ProfileSegment) -> (DVec2, DVec2) {
     let mut lo = DVec2::splat(f64::INFINITY);
     let mut hi = DVec2::splat(f64::NEG_INFINITY);
     let mut dev: f64 = 0.0;
-    let steps = if matches!(s.curve, Curve2::Line { .. }) { 1 } else { N };
+    let steps = if matches!(s.curve, Curve2::Line { .. }) {
+        1
+    } else {
+        N
+    };
     let mut prev = s.start();
     for i in 0..=steps {
         let t = s.range.lerp(i as f64 / steps as f64);
@@ -373,7 +435,15 @@ fn seg_box(s: &ProfileSegment) -> (DVec2, DVec2) {
 /// Winding number of the closed loop `lp` about `p` (not on the loop), by summing the angle
 /// swept along each segment with adaptive subdivision.
 pub fn winding_number(lp: &ProfileLoop, p: DVec2) -> i64 {
-    fn sweep(s: &ProfileSegment, p: DVec2, t0: f64, t1: f64, a0: DVec2, a1: DVec2, depth: u32) -> f64 {
+    fn sweep(
+        s: &ProfileSegment,
+        p: DVec2,
+        t0: f64,
+        t1: f64,
+        a0: DVec2,
+        a1: DVec2,
+        depth: u32,
+    ) -> f64 {
         let whole = cross(a0, a1).atan2(a0.dot(a1));
         let tm = 0.5 * (t0 + t1);
         let am = s.curve.point(tm) - p;
@@ -390,7 +460,15 @@ pub fn winding_number(lp: &ProfileLoop, p: DVec2) -> i64 {
         for i in 0..START {
             let t0 = s.range.lerp(i as f64 / START as f64);
             let t1 = s.range.lerp((i + 1) as f64 / START as f64);
-            total += sweep(s, p, t0, t1, s.curve.point(t0) - p, s.curve.point(t1) - p, 0);
+            total += sweep(
+                s,
+                p,
+                t0,
+                t1,
+                s.curve.point(t0) - p,
+                s.curve.point(t1) - p,
+                0,
+            );
         }
     }
     (total / std::f64::consts::TAU).round() as i64
@@ -404,11 +482,16 @@ fn check_nesting(loops: &[ProfileLoop]) -> Result<(), ProfileDefect> {
     };
     for k in 1..loops.len() {
         if winding_number(&loops[0], probe(&loops[k])) == 0 {
-            return Err(ProfileDefect::HoleOutside { hole: first(&loops[k]) });
+            return Err(ProfileDefect::HoleOutside {
+                hole: first(&loops[k]),
+            });
         }
         for j in 1..loops.len() {
             if j != k && winding_number(&loops[j], probe(&loops[k])) != 0 {
-                return Err(ProfileDefect::NestedHoles { outer: first(&loops[j]), inner: first(&loops[k]) });
+                return Err(ProfileDefect::NestedHoles {
+                    outer: first(&loops[j]),
+                    inner: first(&loops[k]),
+                });
             }
         }
     }
@@ -421,7 +504,11 @@ mod tests {
     use crate::math::Frame;
 
     fn line(src: &str, a: DVec2, b: DVec2) -> ProfileSegment {
-        ProfileSegment { source: src.into(), curve: Curve2::line(a, b - a), range: Interval::new(0.0, 1.0) }
+        ProfileSegment {
+            source: src.into(),
+            curve: Curve2::line(a, b - a),
+            range: Interval::new(0.0, 1.0),
+        }
     }
 
     #[test]
@@ -443,7 +530,12 @@ mod tests {
                 range: Interval::new(0.0, std::f64::consts::TAU),
             }],
         };
-        let p = Profile { id: "p".into(), plane: Frame::WORLD, outer, holes: vec![hole] };
+        let p = Profile {
+            id: "p".into(),
+            plane: Frame::WORLD,
+            outer,
+            holes: vec![hole],
+        };
         let vp = validate(&p, &Tolerance::default()).unwrap();
         let n = vp.profile();
         let signed = |l: &ProfileLoop| l.segments.iter().map(pg::green_area).sum::<f64>();
@@ -454,7 +546,12 @@ mod tests {
         assert!((vp.area() - (20.0 - std::f64::consts::PI)).abs() < 1e-12);
         // The chain still closes after reversal.
         for i in 0..4 {
-            assert!(n.outer.segments[i].end().distance(n.outer.segments[(i + 1) % 4].start()) < 1e-12);
+            assert!(
+                n.outer.segments[i]
+                    .end()
+                    .distance(n.outer.segments[(i + 1) % 4].start())
+                    < 1e-12
+            );
         }
     }
 

@@ -36,10 +36,14 @@ pub fn length(seg: &ProfileSegment) -> f64 {
     match &seg.curve {
         Curve2::Line { dir, .. } => dir.length() * r.len(),
         Curve2::Circle { radius, .. } => radius * r.len(),
-        Curve2::Ellipse { .. } => quadrature::integrate_1d(|t| seg.curve.derivs(t).d1.length(), r.lo, r.hi, QUAD_RTOL),
+        Curve2::Ellipse { .. } => {
+            quadrature::integrate_1d(|t| seg.curve.derivs(t).d1.length(), r.lo, r.hi, QUAD_RTOL)
+        }
         Curve2::Nurbs(n) => spans(&n.knots, r)
             .windows(2)
-            .map(|w| quadrature::integrate_1d(|t| seg.curve.derivs(t).d1.length(), w[0], w[1], QUAD_RTOL))
+            .map(|w| {
+                quadrature::integrate_1d(|t| seg.curve.derivs(t).d1.length(), w[0], w[1], QUAD_RTOL)
+            })
             .sum(),
     }
 }
@@ -52,12 +56,25 @@ pub fn green_area(seg: &ProfileSegment) -> f64 {
     let r = seg.range;
     match &seg.curve {
         Curve2::Line { .. } => 0.5 * cross(seg.start(), seg.end()),
-        Curve2::Circle { center, x, y, radius } => {
+        Curve2::Circle {
+            center,
+            x,
+            y,
+            radius,
+        } => {
             // p = c + q(t), ∫ p × p' = c × (q1 - q0) + r² (x × y) Δt.
-            0.5 * (cross(*center, seg.end() - seg.start()) + radius * radius * cross(*x, *y) * r.len())
+            0.5 * (cross(*center, seg.end() - seg.start())
+                + radius * radius * cross(*x, *y) * r.len())
         }
-        Curve2::Ellipse { center, x, y, major, minor } => {
-            0.5 * (cross(*center, seg.end() - seg.start()) + major * minor * cross(*x, *y) * r.len())
+        Curve2::Ellipse {
+            center,
+            x,
+            y,
+            major,
+            minor,
+        } => {
+            0.5 * (cross(*center, seg.end() - seg.start())
+                + major * minor * cross(*x, *y) * r.len())
         }
         Curve2::Nurbs(n) => {
             let f = |t: f64| {
@@ -69,7 +86,11 @@ pub fn green_area(seg: &ProfileSegment) -> f64 {
             for w in spans(&n.knots, r).windows(2) {
                 total += if n.weights.is_none() {
                     let (h, c) = (0.5 * (w[1] - w[0]), 0.5 * (w[1] + w[0]));
-                    gx.iter().zip(&gw).map(|(xi, wi)| wi * f(c + h * xi)).sum::<f64>() * h
+                    gx.iter()
+                        .zip(&gw)
+                        .map(|(xi, wi)| wi * f(c + h * xi))
+                        .sum::<f64>()
+                        * h
                 } else {
                     quadrature::integrate_1d(f, w[0], w[1], QUAD_RTOL)
                 };
@@ -82,7 +103,14 @@ pub fn green_area(seg: &ProfileSegment) -> f64 {
 /// For a circle `center + r (cos t x + sin t y)`: the parameter of direction `p - center`,
 /// shifted by whole turns to lie in `[range.lo - slack, range.hi + slack]` if it can, else
 /// `None`.
-pub fn circle_param_in(center: DVec2, x: DVec2, y: DVec2, p: DVec2, range: Interval, slack: f64) -> Option<f64> {
+pub fn circle_param_in(
+    center: DVec2,
+    x: DVec2,
+    y: DVec2,
+    p: DVec2,
+    range: Interval,
+    slack: f64,
+) -> Option<f64> {
     let d = p - center;
     let a = d.dot(y).atan2(d.dot(x));
     let tau = std::f64::consts::TAU;
@@ -97,7 +125,11 @@ mod tests {
     use std::f64::consts::{PI, TAU};
 
     fn seg(curve: Curve2, lo: f64, hi: f64) -> ProfileSegment {
-        ProfileSegment { source: "s".into(), curve, range: Interval::new(lo, hi) }
+        ProfileSegment {
+            source: "s".into(),
+            curve,
+            range: Interval::new(lo, hi),
+        }
     }
 
     #[test]
@@ -112,7 +144,13 @@ mod tests {
 
     #[test]
     fn ellipse_area_and_reversal_keep_points() {
-        let e = Curve2::Ellipse { center: DVec2::new(1.0, 2.0), x: DVec2::X, y: DVec2::Y, major: 3.0, minor: 1.5 };
+        let e = Curve2::Ellipse {
+            center: DVec2::new(1.0, 2.0),
+            x: DVec2::X,
+            y: DVec2::Y,
+            major: 3.0,
+            minor: 1.5,
+        };
         let s = seg(e, 0.3, 0.3 + TAU);
         assert!((green_area(&s) - PI * 3.0 * 1.5).abs() < 1e-12);
         let r = s.reversed();
@@ -121,12 +159,21 @@ mod tests {
         let (a, b) = (3.0f64, 1.5f64);
         let h = ((a - b) / (a + b)).powi(2);
         let ram = PI * (a + b) * (1.0 + 3.0 * h / (10.0 + (4.0 - 3.0 * h).sqrt()));
-        assert!((length(&s) - ram).abs() / ram < 1e-6, "{} vs {ram}", length(&s));
+        assert!(
+            (length(&s) - ram).abs() / ram < 1e-6,
+            "{} vs {ram}",
+            length(&s)
+        );
     }
 
     #[test]
     fn square_signed_area_by_lines() {
-        let pts = [DVec2::new(0.0, 0.0), DVec2::new(2.0, 0.0), DVec2::new(2.0, 3.0), DVec2::new(0.0, 3.0)];
+        let pts = [
+            DVec2::new(0.0, 0.0),
+            DVec2::new(2.0, 0.0),
+            DVec2::new(2.0, 3.0),
+            DVec2::new(0.0, 3.0),
+        ];
         let mut a = 0.0;
         for i in 0..4 {
             let (p, q) = (pts[i], pts[(i + 1) % 4]);

@@ -42,7 +42,14 @@ pub fn intersect(a: &ProfileSegment, b: &ProfileSegment, tol: f64) -> Vec<Hit> {
 }
 
 fn swap(hits: Vec<Hit>, a: &ProfileSegment) -> Vec<Hit> {
-    hits.into_iter().map(|h| Hit { ta: h.tb, tb: h.ta, p: a.curve.point(h.tb), overlap: h.overlap }).collect()
+    hits.into_iter()
+        .map(|h| Hit {
+            ta: h.tb,
+            tb: h.ta,
+            p: a.curve.point(h.tb),
+            overlap: h.overlap,
+        })
+        .collect()
 }
 
 fn in_range(t: f64, r: Interval, slack: f64) -> bool {
@@ -58,7 +65,12 @@ fn line_parts(s: &ProfileSegment) -> (DVec2, DVec2) {
 
 fn circle_parts(s: &ProfileSegment) -> (DVec2, DVec2, DVec2, f64) {
     match s.curve {
-        Curve2::Circle { center, x, y, radius } => (center, x, y, radius),
+        Curve2::Circle {
+            center,
+            x,
+            y,
+            radius,
+        } => (center, x, y, radius),
         _ => unreachable!("circle_parts on a circle"),
     }
 }
@@ -85,7 +97,12 @@ fn line_line(a: &ProfileSegment, b: &ProfileSegment, tol: f64) -> Vec<Hit> {
         let overlap = (hi - lo) * d.length() > tol;
         let ta = 0.5 * (lo + hi);
         let pt = a.curve.point(ta);
-        return vec![Hit { ta, tb: line_param(q, e, pt), p: pt, overlap }];
+        return vec![Hit {
+            ta,
+            tb: line_param(q, e, pt),
+            p: pt,
+            overlap,
+        }];
     }
     let den = cross(d, e);
     if den == 0.0 {
@@ -95,7 +112,12 @@ fn line_line(a: &ProfileSegment, b: &ProfileSegment, tol: f64) -> Vec<Hit> {
     let s = cross(w, e) / den;
     let t = cross(w, d) / den;
     if in_range(s, a.range, sa) && in_range(t, b.range, sb) {
-        vec![Hit { ta: s, tb: t, p: a.curve.point(s), overlap: false }]
+        vec![Hit {
+            ta: s,
+            tb: t,
+            p: a.curve.point(s),
+            overlap: false,
+        }]
     } else {
         Vec::new()
     }
@@ -123,7 +145,12 @@ fn line_circle(a: &ProfileSegment, b: &ProfileSegment, tol: f64) -> Vec<Hit> {
         .filter_map(|s| {
             let pt = a.curve.point(s);
             let t = circle_param_in(c, x, y, pt, b.range, tol / r)?;
-            Some(Hit { ta: s, tb: t, p: pt, overlap: false })
+            Some(Hit {
+                ta: s,
+                tb: t,
+                p: pt,
+                overlap: false,
+            })
         })
         .collect()
 }
@@ -153,10 +180,16 @@ fn circle_circle(a: &ProfileSegment, b: &ProfileSegment, tol: f64) -> Vec<Hit> {
     let dd = dv.length();
     let mut hits = Vec::new();
     let push = |pt: DVec2, hits: &mut Vec<Hit>, overlap: bool| {
-        if let (Some(ta), Some(tb)) =
-            (circle_param_in(c1, x1, y1, pt, a.range, tol / r1), circle_param_in(c2, x2, y2, pt, b.range, tol / r2))
-        {
-            hits.push(Hit { ta, tb, p: a.curve.point(ta), overlap });
+        if let (Some(ta), Some(tb)) = (
+            circle_param_in(c1, x1, y1, pt, a.range, tol / r1),
+            circle_param_in(c2, x2, y2, pt, b.range, tol / r2),
+        ) {
+            hits.push(Hit {
+                ta,
+                tb,
+                p: a.curve.point(ta),
+                overlap,
+            });
         }
     };
     if dd <= tol && (r1 - r2).abs() <= tol {
@@ -168,7 +201,11 @@ fn circle_circle(a: &ProfileSegment, b: &ProfileSegment, tol: f64) -> Vec<Hit> {
         };
         let same = cross(x1, y1) * cross(x2, y2) > 0.0;
         let lb = b.range.len();
-        let bi = if same { Interval::new(th0, th0 + lb) } else { Interval::new(th0 - lb, th0) };
+        let bi = if same {
+            Interval::new(th0, th0 + lb)
+        } else {
+            Interval::new(th0 - lb, th0)
+        };
         let (meas, mid) = periodic_overlap(a.range, bi);
         if meas * r1 > tol {
             if let Some(ta) = mid {
@@ -176,7 +213,12 @@ fn circle_circle(a: &ProfileSegment, b: &ProfileSegment, tol: f64) -> Vec<Hit> {
             }
             return hits;
         }
-        for pt in [b0, b.curve.point(b.range.hi), a.curve.point(a.range.lo), a.curve.point(a.range.hi)] {
+        for pt in [
+            b0,
+            b.curve.point(b.range.hi),
+            a.curve.point(a.range.lo),
+            a.curve.point(a.range.hi),
+        ] {
             push(pt, &mut hits, false);
         }
         return hits;
@@ -204,7 +246,9 @@ fn sample_params(s: &ProfileSegment) -> Vec<f64> {
     match &s.curve {
         Curve2::Line { .. } => out.extend([r.lo, r.hi]),
         Curve2::Circle { .. } | Curve2::Ellipse { .. } => {
-            let n = ((r.len() / std::f64::consts::TAU) * CONIC_SAMPLES).ceil().max(8.0) as usize;
+            let n = ((r.len() / std::f64::consts::TAU) * CONIC_SAMPLES)
+                .ceil()
+                .max(8.0) as usize;
             out.extend((0..=n).map(|i| r.lerp(i as f64 / n as f64)));
         }
         Curve2::Nurbs(nc) => {
@@ -262,7 +306,12 @@ fn seg_seg(p0: DVec2, p1: DVec2, q0: DVec2, q1: DVec2) -> (f64, f64, f64) {
             0.0
         }
     };
-    let cands = [(0.0, proj(p0, q0, d2)), (1.0, proj(p1, q0, d2)), (proj(q0, p0, d1), 0.0), (proj(q1, p0, d1), 1.0)];
+    let cands = [
+        (0.0, proj(p0, q0, d2)),
+        (1.0, proj(p1, q0, d2)),
+        (proj(q0, p0, d1), 0.0),
+        (proj(q1, p0, d1), 1.0),
+    ];
     let mut best = (0.0, 0.0, f64::INFINITY);
     for (s, t) in cands {
         let dist = (p0 + d1 * s).distance(q0 + d2 * t);
@@ -327,7 +376,12 @@ fn sampled(a: &ProfileSegment, b: &ProfileSegment, tol: f64) -> Vec<Hit> {
             if d <= tol {
                 let p = a.curve.point(s1);
                 if hits.iter().all(|h| h.p.distance(p) > merge) {
-                    hits.push(Hit { ta: s1, tb: t1, p, overlap: false });
+                    hits.push(Hit {
+                        ta: s1,
+                        tb: t1,
+                        p,
+                        overlap: false,
+                    });
                 }
             }
         }
@@ -340,7 +394,11 @@ mod tests {
     use super::*;
 
     fn seg(curve: Curve2, lo: f64, hi: f64) -> ProfileSegment {
-        ProfileSegment { source: "s".into(), curve, range: Interval::new(lo, hi) }
+        ProfileSegment {
+            source: "s".into(),
+            curve,
+            range: Interval::new(lo, hi),
+        }
     }
     fn line(a: DVec2, b: DVec2) -> ProfileSegment {
         seg(Curve2::line(a, b - a), 0.0, 1.0)
@@ -360,8 +418,11 @@ mod tests {
 
     #[test]
     fn collinear_overlap_is_flagged() {
-        let h =
-            intersect(&line(DVec2::ZERO, DVec2::new(2.0, 0.0)), &line(DVec2::new(3.0, 0.0), DVec2::new(1.0, 0.0)), TOL);
+        let h = intersect(
+            &line(DVec2::ZERO, DVec2::new(2.0, 0.0)),
+            &line(DVec2::new(3.0, 0.0), DVec2::new(1.0, 0.0)),
+            TOL,
+        );
         assert_eq!(h.len(), 1);
         assert!(h[0].overlap);
         assert!((h[0].p.x - 1.5).abs() < 1e-14);
@@ -369,7 +430,11 @@ mod tests {
 
     #[test]
     fn line_through_circle_two_points() {
-        let c = seg(Curve2::circle_ccw(DVec2::ZERO, 1.0), 0.0, std::f64::consts::TAU);
+        let c = seg(
+            Curve2::circle_ccw(DVec2::ZERO, 1.0),
+            0.0,
+            std::f64::consts::TAU,
+        );
         let h = intersect(&line(DVec2::new(-2.0, 0.5), DVec2::new(2.0, 0.5)), &c, TOL);
         assert_eq!(h.len(), 2);
         for x in h {
@@ -381,8 +446,16 @@ mod tests {
     #[test]
     fn circles_and_sampled_ellipse_agree_with_closed_form() {
         // Circle (r = 2 at origin) and circle (r = 2 at (2, 0)) meet at (1, ±sqrt 3).
-        let a = seg(Curve2::circle_ccw(DVec2::ZERO, 2.0), 0.0, std::f64::consts::TAU);
-        let b = seg(Curve2::circle_ccw(DVec2::new(2.0, 0.0), 2.0), 0.0, std::f64::consts::TAU);
+        let a = seg(
+            Curve2::circle_ccw(DVec2::ZERO, 2.0),
+            0.0,
+            std::f64::consts::TAU,
+        );
+        let b = seg(
+            Curve2::circle_ccw(DVec2::new(2.0, 0.0), 2.0),
+            0.0,
+            std::f64::consts::TAU,
+        );
         let h = intersect(&a, &b, TOL);
         assert_eq!(h.len(), 2);
         for x in &h {
@@ -390,7 +463,13 @@ mod tests {
         }
         // The same second circle written as an ellipse with equal radii goes the sampled way.
         let e = seg(
-            Curve2::Ellipse { center: DVec2::new(2.0, 0.0), x: DVec2::X, y: DVec2::Y, major: 2.0, minor: 2.0 },
+            Curve2::Ellipse {
+                center: DVec2::new(2.0, 0.0),
+                x: DVec2::X,
+                y: DVec2::Y,
+                major: 2.0,
+                minor: 2.0,
+            },
             0.0,
             std::f64::consts::TAU,
         );
@@ -405,7 +484,13 @@ mod tests {
     fn tangent_ellipse_touch_is_found() {
         // Ellipse x^2/9 + y^2 = 1 touches the line y = 1 at (0, 1).
         let e = seg(
-            Curve2::Ellipse { center: DVec2::ZERO, x: DVec2::X, y: DVec2::Y, major: 3.0, minor: 1.0 },
+            Curve2::Ellipse {
+                center: DVec2::ZERO,
+                x: DVec2::X,
+                y: DVec2::Y,
+                major: 3.0,
+                minor: 1.0,
+            },
             0.0,
             std::f64::consts::TAU,
         );

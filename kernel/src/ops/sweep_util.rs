@@ -30,17 +30,54 @@ pub fn lift(f: &Frame, seg: &ProfileSegment) -> Option<(Curve, Interval)> {
         Curve2::Line { .. } => {
             let a = plane_point(f, seg.curve.point(r.lo));
             let b = plane_point(f, seg.curve.point(r.hi));
-            (Curve::Line(Line::through(a, b)?), Interval::new(0.0, a.distance(b)))
+            (
+                Curve::Line(Line::through(a, b)?),
+                Interval::new(0.0, a.distance(b)),
+            )
         }
-        Curve2::Circle { center, x, y, radius } => {
+        Curve2::Circle {
+            center,
+            x,
+            y,
+            radius,
+        } => {
             let (x3, y3) = (plane_vector(f, *x), plane_vector(f, *y));
-            let frame = Frame { origin: plane_point(f, *center), x: x3, y: y3, z: x3.cross(y3) };
-            (Curve::Circle(Circle { frame, radius: *radius }), r)
+            let frame = Frame {
+                origin: plane_point(f, *center),
+                x: x3,
+                y: y3,
+                z: x3.cross(y3),
+            };
+            (
+                Curve::Circle(Circle {
+                    frame,
+                    radius: *radius,
+                }),
+                r,
+            )
         }
-        Curve2::Ellipse { center, x, y, major, minor } => {
+        Curve2::Ellipse {
+            center,
+            x,
+            y,
+            major,
+            minor,
+        } => {
             let (x3, y3) = (plane_vector(f, *x), plane_vector(f, *y));
-            let frame = Frame { origin: plane_point(f, *center), x: x3, y: y3, z: x3.cross(y3) };
-            (Curve::Ellipse(Ellipse { frame, major: *major, minor: *minor }), r)
+            let frame = Frame {
+                origin: plane_point(f, *center),
+                x: x3,
+                y: y3,
+                z: x3.cross(y3),
+            };
+            (
+                Curve::Ellipse(Ellipse {
+                    frame,
+                    major: *major,
+                    minor: *minor,
+                }),
+                r,
+            )
         }
         Curve2::Nurbs(n) => (
             Curve::Nurbs(NurbsCurveG {
@@ -57,11 +94,24 @@ pub fn lift(f: &Frame, seg: &ProfileSegment) -> Option<(Curve, Interval)> {
 /// The curve translated by `d`, exactly and keeping its parametrisation.
 pub fn translated(c: &Curve, d: DVec3) -> Curve {
     match c {
-        Curve::Line(l) => Curve::Line(Line { origin: l.origin + d, dir: l.dir }),
-        Curve::Circle(k) => {
-            Curve::Circle(Circle { frame: Frame { origin: k.frame.origin + d, ..k.frame }, radius: k.radius })
-        }
-        Curve::Ellipse(e) => Curve::Ellipse(Ellipse { frame: Frame { origin: e.frame.origin + d, ..e.frame }, ..*e }),
+        Curve::Line(l) => Curve::Line(Line {
+            origin: l.origin + d,
+            dir: l.dir,
+        }),
+        Curve::Circle(k) => Curve::Circle(Circle {
+            frame: Frame {
+                origin: k.frame.origin + d,
+                ..k.frame
+            },
+            radius: k.radius,
+        }),
+        Curve::Ellipse(e) => Curve::Ellipse(Ellipse {
+            frame: Frame {
+                origin: e.frame.origin + d,
+                ..e.frame
+            },
+            ..*e
+        }),
         Curve::Nurbs(n) => Curve::Nurbs(NurbsCurveG {
             degree: n.degree,
             knots: n.knots.clone(),
@@ -77,10 +127,20 @@ mod tests {
 
     #[test]
     fn lifted_conic_keeps_the_parameter() {
-        let f = Frame::from_z_x(DVec3::new(1.0, 2.0, 3.0), DVec3::new(0.3, -0.2, 1.0), DVec3::X).unwrap();
+        let f = Frame::from_z_x(
+            DVec3::new(1.0, 2.0, 3.0),
+            DVec3::new(0.3, -0.2, 1.0),
+            DVec3::X,
+        )
+        .unwrap();
         let seg = ProfileSegment {
             source: "s.a".into(),
-            curve: Curve2::Circle { center: DVec2::new(1.0, -2.0), x: DVec2::Y, y: DVec2::X, radius: 1.5 },
+            curve: Curve2::Circle {
+                center: DVec2::new(1.0, -2.0),
+                x: DVec2::Y,
+                y: DVec2::X,
+                radius: 1.5,
+            },
             range: Interval::new(0.2, 2.0),
         };
         let (c, r) = lift(&f, &seg).unwrap();

@@ -68,10 +68,16 @@ pub fn transformed(body: &Body, t: &DAffine3, tol: &Tolerance) -> Result<Body> {
 fn check_orthogonal(body: &Body, t: &DAffine3, tol: &Tolerance) -> Result<()> {
     let m = t.matrix3;
     if !m.is_finite() || !t.translation.is_finite() {
-        return Err(KernelError::InvalidParameter { what: "transform", value: format!("{t:?}") });
+        return Err(KernelError::InvalidParameter {
+            what: "transform",
+            value: format!("{t:?}"),
+        });
     }
     let e = m.transpose() * m - DMat3::IDENTITY;
-    let err = [e.x_axis, e.y_axis, e.z_axis].iter().map(|c| c.abs().max_element()).fold(0.0, f64::max);
+    let err = [e.x_axis, e.y_axis, e.z_axis]
+        .iter()
+        .map(|c| c.abs().max_element())
+        .fold(0.0, f64::max);
     let size = body.bbox().diagonal().max(1.0);
     if err * size > tol.linear {
         return Err(KernelError::InvalidParameter {
@@ -95,9 +101,15 @@ pub fn translate(body: &Body, d: DVec3, tol: &Tolerance) -> Result<Body> {
 /// # Errors
 /// `Degenerate` when the axis direction is zero; `InvalidParameter` when not finite.
 pub fn rotate(body: &Body, axis: &Line, angle: f64, tol: &Tolerance) -> Result<Body> {
-    let a = axis.dir.try_normalize().ok_or_else(|| KernelError::Degenerate(format!("rotation axis {}", axis.dir)))?;
+    let a = axis
+        .dir
+        .try_normalize()
+        .ok_or_else(|| KernelError::Degenerate(format!("rotation axis {}", axis.dir)))?;
     if !angle.is_finite() {
-        return Err(KernelError::InvalidParameter { what: "rotation angle", value: format!("{angle}") });
+        return Err(KernelError::InvalidParameter {
+            what: "rotation angle",
+            value: format!("{angle}"),
+        });
     }
     let r = DAffine3::from_quat(DQuat::from_axis_angle(a, angle));
     let t = DAffine3::from_translation(axis.origin) * r * DAffine3::from_translation(-axis.origin);
@@ -109,7 +121,10 @@ pub fn mirror_map(plane: &Plane) -> DAffine3 {
     let n = plane.frame.z;
     let o = plane.frame.origin;
     let m = DMat3::IDENTITY - 2.0 * DMat3::from_cols(n * n.x, n * n.y, n * n.z);
-    DAffine3 { matrix3: m, translation: 2.0 * o.dot(n) * n }
+    DAffine3 {
+        matrix3: m,
+        translation: 2.0 * o.dot(n) * n,
+    }
 }
 
 /// `body` mirrored in `plane`.
@@ -139,8 +154,12 @@ mod tests {
 
     #[test]
     fn scaling_is_rejected() {
-        let (b, _) = crate::ops::make_box("b", DVec3::ZERO, DVec3::ONE, &Tolerance::default()).unwrap();
+        let (b, _) =
+            crate::ops::make_box("b", DVec3::ZERO, DVec3::ONE, &Tolerance::default()).unwrap();
         let t = DAffine3::from_scale(DVec3::splat(1.001));
-        assert!(matches!(transformed(&b, &t, &Tolerance::default()), Err(KernelError::InvalidParameter { .. })));
+        assert!(matches!(
+            transformed(&b, &t, &Tolerance::default()),
+            Err(KernelError::InvalidParameter { .. })
+        ));
     }
 }

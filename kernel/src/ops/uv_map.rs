@@ -10,11 +10,28 @@ use crate::geom::Curve2;
 /// handedness); B-spline control points are mapped as points (affine invariance).
 pub fn mapped(c: &Curve2, m: &UvMap) -> Curve2 {
     match c {
-        Curve2::Line { origin, dir } => Curve2::Line { origin: m.apply(*origin), dir: m.apply_vector(*dir) },
-        Curve2::Circle { center, x, y, radius } => {
-            Curve2::Circle { center: m.apply(*center), x: m.apply_vector(*x), y: m.apply_vector(*y), radius: *radius }
-        }
-        Curve2::Ellipse { center, x, y, major, minor } => Curve2::Ellipse {
+        Curve2::Line { origin, dir } => Curve2::Line {
+            origin: m.apply(*origin),
+            dir: m.apply_vector(*dir),
+        },
+        Curve2::Circle {
+            center,
+            x,
+            y,
+            radius,
+        } => Curve2::Circle {
+            center: m.apply(*center),
+            x: m.apply_vector(*x),
+            y: m.apply_vector(*y),
+            radius: *radius,
+        },
+        Curve2::Ellipse {
+            center,
+            x,
+            y,
+            major,
+            minor,
+        } => Curve2::Ellipse {
             center: m.apply(*center),
             x: m.apply_vector(*x),
             y: m.apply_vector(*y),
@@ -37,11 +54,20 @@ mod tests {
 
     #[test]
     fn mapped_conics_commute_with_the_map() {
-        let m = UvMap { scale: DVec2::new(-1.0, 1.0), offset: DVec2::new(std::f64::consts::TAU, 0.5) };
+        let m = UvMap {
+            scale: DVec2::new(-1.0, 1.0),
+            offset: DVec2::new(std::f64::consts::TAU, 0.5),
+        };
         let cs = [
             Curve2::line(DVec2::new(1.0, 2.0), DVec2::new(0.3, -0.7)),
             Curve2::circle_ccw(DVec2::new(-1.0, 0.5), 2.0),
-            Curve2::Ellipse { center: DVec2::new(0.2, 0.1), x: DVec2::Y, y: -DVec2::X, major: 3.0, minor: 1.0 },
+            Curve2::Ellipse {
+                center: DVec2::new(0.2, 0.1),
+                x: DVec2::Y,
+                y: -DVec2::X,
+                major: 3.0,
+                minor: 1.0,
+            },
         ];
         for c in &cs {
             let mc = mapped(c, &m);

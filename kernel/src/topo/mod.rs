@@ -82,11 +82,19 @@ impl Topology {
         VertexId::new(self.vertices - 1)
     }
     pub fn add_edge(&mut self, start: VertexId, end: VertexId, degenerate: bool) -> EdgeId {
-        self.edges.push(EdgeT { start, end, coedges: Vec::new(), degenerate });
+        self.edges.push(EdgeT {
+            start,
+            end,
+            coedges: Vec::new(),
+            degenerate,
+        });
         EdgeId::new(self.edges.len() - 1)
     }
     pub fn add_shell(&mut self) -> ShellId {
-        self.shells.push(ShellT { faces: Vec::new(), solid: None });
+        self.shells.push(ShellT {
+            faces: Vec::new(),
+            solid: None,
+        });
         ShellId::new(self.shells.len() - 1)
     }
     pub fn add_solid(&mut self, shells: Vec<ShellId>) -> SolidId {
@@ -100,7 +108,11 @@ impl Topology {
     /// Adds a face to `shell` with no loops yet.
     pub fn add_face(&mut self, shell: ShellId, reversed: bool) -> FaceId {
         let id = FaceId::new(self.faces.len());
-        self.faces.push(FaceT { loops: Vec::new(), reversed, shell });
+        self.faces.push(FaceT {
+            loops: Vec::new(),
+            reversed,
+            shell,
+        });
         self.shells[shell.index()].faces.push(id);
         id
     }

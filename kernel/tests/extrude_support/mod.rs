@@ -19,7 +19,11 @@ pub fn tol() -> Tolerance {
 
 pub fn line(src: &str, a: (f64, f64), b: (f64, f64)) -> ProfileSegment {
     let (a, b) = (DVec2::new(a.0, a.1), DVec2::new(b.0, b.1));
-    ProfileSegment { source: src.into(), curve: Curve2::line(a, b - a), range: Interval::new(0.0, 1.0) }
+    ProfileSegment {
+        source: src.into(),
+        curve: Curve2::line(a, b - a),
+        range: Interval::new(0.0, 1.0),
+    }
 }
 
 /// A counter-clockwise arc from angle `a0` to `a1 > a0`.
@@ -35,22 +39,38 @@ pub fn arc_ccw(src: &str, c: (f64, f64), r: f64, a0: f64, a1: f64) -> ProfileSeg
 pub fn arc_cw(src: &str, c: (f64, f64), r: f64, a0: f64, a1: f64) -> ProfileSegment {
     ProfileSegment {
         source: src.into(),
-        curve: Curve2::Circle { center: DVec2::new(c.0, c.1), x: DVec2::X, y: -DVec2::Y, radius: r },
+        curve: Curve2::Circle {
+            center: DVec2::new(c.0, c.1),
+            x: DVec2::X,
+            y: -DVec2::Y,
+            radius: r,
+        },
         range: Interval::new(-a0, -a1),
     }
 }
 
 pub fn circle(src: &str, c: (f64, f64), r: f64) -> ProfileLoop {
-    ProfileLoop { segments: vec![arc_ccw(src, c, r, 0.0, 2.0 * PI)] }
+    ProfileLoop {
+        segments: vec![arc_ccw(src, c, r, 0.0, 2.0 * PI)],
+    }
 }
 
 pub fn rect_loop(p: &str, x0: f64, y0: f64, w: f64, h: f64) -> ProfileLoop {
     let c = [(x0, y0), (x0 + w, y0), (x0 + w, y0 + h), (x0, y0 + h)];
-    ProfileLoop { segments: (0..4).map(|i| line(&format!("{p}.l{}", i + 1), c[i], c[(i + 1) % 4])).collect() }
+    ProfileLoop {
+        segments: (0..4)
+            .map(|i| line(&format!("{p}.l{}", i + 1), c[i], c[(i + 1) % 4]))
+            .collect(),
+    }
 }
 
 pub fn profile(outer: ProfileLoop, holes: Vec<ProfileLoop>) -> Profile {
-    Profile { id: "sk".into(), plane: Frame::WORLD, outer, holes }
+    Profile {
+        id: "sk".into(),
+        plane: Frame::WORLD,
+        outer,
+        holes,
+    }
 }
 
 /// A slot: two lines and two half circles, arc centres `(0, 0)` and `(len, 0)`, radius `r`.
@@ -105,11 +125,28 @@ pub fn assert_valid(b: &Body, genus: i64) {
     for e in b.topo.edge_ids() {
         let cs = &b.topo.edge(e).coedges;
         if b.topo.edge(e).degenerate {
-            assert_eq!(cs.len(), 1, "pole edge {} used {} times", b.names.edges[e.index()], cs.len());
+            assert_eq!(
+                cs.len(),
+                1,
+                "pole edge {} used {} times",
+                b.names.edges[e.index()],
+                cs.len()
+            );
             continue;
         }
-        assert_eq!(cs.len(), 2, "edge {} used {} times", b.names.edges[e.index()], cs.len());
-        assert_ne!(b.topo.coedge(cs[0]).reversed, b.topo.coedge(cs[1]).reversed, "edge {}", b.names.edges[e.index()]);
+        assert_eq!(
+            cs.len(),
+            2,
+            "edge {} used {} times",
+            b.names.edges[e.index()],
+            cs.len()
+        );
+        assert_ne!(
+            b.topo.coedge(cs[0]).reversed,
+            b.topo.coedge(cs[1]).reversed,
+            "edge {}",
+            b.names.edges[e.index()]
+        );
     }
     // Every pcurve maps onto its edge (same parameter) to 1e-9.
     for c in b.topo.coedge_ids() {
@@ -131,14 +168,29 @@ pub fn assert_valid(b: &Body, genus: i64) {
     for l in b.topo.loop_ids() {
         let cs = &b.topo.lp(l).coedges;
         for i in 0..cs.len() {
-            assert_eq!(b.topo.coedge_end(cs[i]), b.topo.coedge_start(cs[(i + 1) % cs.len()]));
+            assert_eq!(
+                b.topo.coedge_end(cs[i]),
+                b.topo.coedge_start(cs[(i + 1) % cs.len()])
+            );
         }
     }
     // Euler-Poincaré: V - E + F - (L - F) = 2 (S - G) with one shell; pole edges (no 3D
     // extent, only there to close (u, v) loops) are not counted.
-    let e = b.topo.edge_ids().filter(|&e| !b.topo.edge(e).degenerate).count() as i64;
-    let (v, f, l) = (b.vertex_count() as i64, b.face_count() as i64, b.topo.loops.len() as i64);
-    assert_eq!(v - e + f - (l - f), 2 * (1 - genus), "V={v} E={e} F={f} L={l}");
+    let e = b
+        .topo
+        .edge_ids()
+        .filter(|&e| !b.topo.edge(e).degenerate)
+        .count() as i64;
+    let (v, f, l) = (
+        b.vertex_count() as i64,
+        b.face_count() as i64,
+        b.topo.loops.len() as i64,
+    );
+    assert_eq!(
+        v - e + f - (l - f),
+        2 * (1 - genus),
+        "V={v} E={e} F={f} L={l}"
+    );
 }
 
 pub fn props(b: &Body) -> MassProps {

@@ -1,7 +1,9 @@
 //! Small builders for test sketches and accessors for solved coordinates.
 #![allow(dead_code)]
 
-use sketch::{ConstraintKind as K, ConstraintSpec, EntitySpec, Geometry, Sketch, Solution, SolveOptions};
+use sketch::{
+    ConstraintKind as K, ConstraintSpec, EntitySpec, Geometry, Sketch, Solution, SolveOptions,
+};
 
 pub const TOL: f64 = 1e-9;
 
@@ -43,13 +45,37 @@ impl B {
         self.ent(id, Geometry::Line { start: a, end: b }, false, true)
     }
     pub fn circle(&mut self, id: &str, c: [f64; 2], r: f64) -> &mut Self {
-        self.ent(id, Geometry::Circle { center: c, radius: r }, false, false)
+        self.ent(
+            id,
+            Geometry::Circle {
+                center: c,
+                radius: r,
+            },
+            false,
+            false,
+        )
     }
     pub fn ccircle(&mut self, id: &str, c: [f64; 2], r: f64) -> &mut Self {
-        self.ent(id, Geometry::Circle { center: c, radius: r }, true, false)
+        self.ent(
+            id,
+            Geometry::Circle {
+                center: c,
+                radius: r,
+            },
+            true,
+            false,
+        )
     }
     pub fn ext_circle(&mut self, id: &str, c: [f64; 2], r: f64) -> &mut Self {
-        self.ent(id, Geometry::Circle { center: c, radius: r }, false, true)
+        self.ent(
+            id,
+            Geometry::Circle {
+                center: c,
+                radius: r,
+            },
+            false,
+            true,
+        )
     }
     pub fn arc(&mut self, id: &str, c: [f64; 2], r: f64, a0: f64, a1: f64) -> &mut Self {
         self.ent(
@@ -77,7 +103,16 @@ impl B {
             false,
         )
     }
-    pub fn earc(&mut self, id: &str, c: [f64; 2], a: f64, b: f64, rot: f64, t0: f64, t1: f64) -> &mut Self {
+    pub fn earc(
+        &mut self,
+        id: &str,
+        c: [f64; 2],
+        a: f64,
+        b: f64,
+        rot: f64,
+        t0: f64,
+        t1: f64,
+    ) -> &mut Self {
         self.ent(
             id,
             Geometry::EllipticArc {
@@ -93,7 +128,14 @@ impl B {
         )
     }
     pub fn spline(&mut self, id: &str, pts: &[[f64; 2]]) -> &mut Self {
-        self.ent(id, Geometry::Bspline { points: pts.to_vec() }, false, false)
+        self.ent(
+            id,
+            Geometry::Bspline {
+                points: pts.to_vec(),
+            },
+            false,
+            false,
+        )
     }
     pub fn c(&mut self, id: &str, kind: K) -> &mut Self {
         self.sk.constraints.push(ConstraintSpec {
@@ -227,7 +269,10 @@ pub fn ent<'a>(sol: &'a Solution, id: &str) -> &'a Geometry {
 /// A named point of the solved sketch: `"p"`, `"l.start"`, `"l.end"`, `"c.center"`, arc ends,
 /// `"s.p<k>"`.
 pub fn pt(sol: &Solution, r: &str) -> [f64; 2] {
-    let (id, role) = r.split_once('.').map(|(a, b)| (a, Some(b))).unwrap_or((r, None));
+    let (id, role) = r
+        .split_once('.')
+        .map(|(a, b)| (a, Some(b)))
+        .unwrap_or((r, None));
     match (ent(sol, id), role) {
         (Geometry::Point { at }, None) => *at,
         (Geometry::Line { start, .. }, Some("start")) => *start,
@@ -271,7 +316,11 @@ pub fn pt(sol: &Solution, r: &str) -> [f64; 2] {
             },
             Some(r @ ("start" | "end")),
         ) => {
-            let t = if r == "start" { *start_param } else { *end_param };
+            let t = if r == "start" {
+                *start_param
+            } else {
+                *end_param
+            };
             let (u, w) = (major * t.cos(), minor * t.sin());
             [
                 center[0] + rotation.cos() * u - rotation.sin() * w,
@@ -280,7 +329,9 @@ pub fn pt(sol: &Solution, r: &str) -> [f64; 2] {
         }
         (Geometry::Bspline { points }, Some("start")) => points[0],
         (Geometry::Bspline { points }, Some("end")) => *points.last().unwrap(),
-        (Geometry::Bspline { points }, Some(r)) if r.starts_with('p') => points[r[1..].parse::<usize>().unwrap()],
+        (Geometry::Bspline { points }, Some(r)) if r.starts_with('p') => {
+            points[r[1..].parse::<usize>().unwrap()]
+        }
         (g, r) => panic!("no point {r:?} on {g:?}"),
     }
 }
@@ -355,7 +406,14 @@ pub fn flat(sol: &Solution) -> Vec<f64> {
                 end_param,
             } => {
                 out.extend(center);
-                out.extend([*major, *minor, rotation.cos(), rotation.sin(), *start_param, *end_param])
+                out.extend([
+                    *major,
+                    *minor,
+                    rotation.cos(),
+                    rotation.sin(),
+                    *start_param,
+                    *end_param,
+                ])
             }
             Geometry::Bspline { points } => points.iter().for_each(|p| out.extend(p)),
             _ => {}
@@ -433,7 +491,13 @@ pub fn check_rounded_rect(sol: &Solution, w: f64, h: f64, r: f64) {
 pub fn slot(l: f64, r: f64) -> Sketch {
     let mut b = B::new();
     b.line("lb", [0.2, -r + 0.1], [l - 0.3, -r])
-        .arc("ar", [l + 0.2, 0.1], r * 1.05, -FRAC_PI_2 + 0.05, FRAC_PI_2 - 0.05)
+        .arc(
+            "ar",
+            [l + 0.2, 0.1],
+            r * 1.05,
+            -FRAC_PI_2 + 0.05,
+            FRAC_PI_2 - 0.05,
+        )
         .line("lt", [l, r + 0.2], [0.1, r - 0.1])
         .arc("al", [0.0, 0.0], r, FRAC_PI_2, 1.5 * PI);
     b.coincident("k1", "lb.end", "ar.start")
@@ -564,30 +628,51 @@ pub fn bolt_pattern(pcd: f64, rb: f64, od: f64, id: f64) -> Sketch {
     );
     for k in 0..6 {
         b.coincident(&format!("ks{k}"), &format!("k{k}.start"), "pc.center")
-            .coincident(&format!("ke{k}"), &format!("k{k}.end"), &format!("h{k}.center"))
+            .coincident(
+                &format!("ke{k}"),
+                &format!("k{k}.end"),
+                &format!("h{k}.center"),
+            )
             .on(&format!("on{k}"), &format!("h{k}.center"), "pc");
         if k > 0 {
-            b.angle(&format!("ang{k}"), &format!("k{}", k - 1), &format!("k{k}"), PI / 3.0)
-                .equal(&format!("eq{k}"), "h0", &format!("h{k}"));
+            b.angle(
+                &format!("ang{k}"),
+                &format!("k{}", k - 1),
+                &format!("k{k}"),
+                PI / 3.0,
+            )
+            .equal(&format!("eq{k}"), "h0", &format!("h{k}"));
         }
     }
     b.horizontal("h", "k0").radius("rb", "h0", rb);
-    b.c("cod", K::Concentric { a: s("od"), b: s("pc") })
-        .c(
-            "OD",
-            K::Diameter {
-                entity: s("od"),
-                value: Some(od),
-            },
-        )
-        .c("cid", K::Concentric { a: s("id"), b: s("pc") })
-        .c(
-            "ID",
-            K::Diameter {
-                entity: s("id"),
-                value: Some(id),
-            },
-        );
+    b.c(
+        "cod",
+        K::Concentric {
+            a: s("od"),
+            b: s("pc"),
+        },
+    )
+    .c(
+        "OD",
+        K::Diameter {
+            entity: s("od"),
+            value: Some(od),
+        },
+    )
+    .c(
+        "cid",
+        K::Concentric {
+            a: s("id"),
+            b: s("pc"),
+        },
+    )
+    .c(
+        "ID",
+        K::Diameter {
+            entity: s("id"),
+            value: Some(id),
+        },
+    );
     b.build()
 }
 
@@ -659,7 +744,13 @@ pub fn check_triangle_sas(sol: &Solution, c: f64, bb: f64, theta: f64) {
 pub fn fillet_corner(r: f64) -> Sketch {
     let mut b = B::new();
     b.line("l1", [0.0, 0.0], [50.0 - r - 0.3, 0.2])
-        .arc("f", [50.0 - r + 0.2, r - 0.1], r * 0.95, -FRAC_PI_2 + 0.05, -0.05)
+        .arc(
+            "f",
+            [50.0 - r + 0.2, r - 0.1],
+            r * 0.95,
+            -FRAC_PI_2 + 0.05,
+            -0.05,
+        )
         .line("l2", [50.1, r + 0.2], [49.8, 40.0]);
     b.fix("o", "l1.start", 0.0, 0.0)
         .horizontal("h", "l1")

@@ -44,7 +44,10 @@ impl Circle {
     /// Under a mirror the frame's `z` flips, which would reverse the sense of `t`; we keep the
     /// image of `x` and `y`, so the point at `t` maps to the new point at `t`.
     pub fn transformed(&self, t: &DAffine3) -> Circle {
-        Circle { frame: self.frame.transformed(t), radius: self.radius }
+        Circle {
+            frame: self.frame.transformed(t),
+            radius: self.radius,
+        }
     }
 }
 

@@ -36,7 +36,11 @@ impl Ellipse {
         let f = |t: f64| self.derivs(t).as_array();
         let t = project::refine_curve(&f, seed, full, p);
         let t = super::circle::periodic_into_range(t, std::f64::consts::TAU, range);
-        let t = if range.contains(t) { t } else { project::closest_on_curve(f, range, 64, p).0 };
+        let t = if range.contains(t) {
+            t
+        } else {
+            project::closest_on_curve(f, range, 64, p).0
+        };
         (t, self.point(t).distance(p))
     }
     pub fn bbox(&self, range: Interval) -> Aabb {
@@ -44,6 +48,9 @@ impl Ellipse {
         conic_arc_bbox(f.origin, f.x * self.major, f.y * self.minor, range)
     }
     pub fn transformed(&self, t: &DAffine3) -> Ellipse {
-        Ellipse { frame: self.frame.transformed(t), ..*self }
+        Ellipse {
+            frame: self.frame.transformed(t),
+            ..*self
+        }
     }
 }

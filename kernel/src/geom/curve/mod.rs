@@ -52,7 +52,11 @@ impl Curve {
             Curve::Ellipse(c) => c.derivs(t),
             Curve::Nurbs(c) => {
                 let d = c.derivs2(t);
-                CurveDerivs { p: d[0], d1: d[1], d2: d[2] }
+                CurveDerivs {
+                    p: d[0],
+                    d1: d[1],
+                    d2: d[2],
+                }
             }
         }
     }
@@ -114,7 +118,12 @@ impl Curve {
 
     /// Arc length over `range` by adaptive Gauss-Legendre quadrature.
     pub fn length(&self, range: Interval) -> f64 {
-        crate::props::quadrature::integrate_1d(|t| self.derivs(t).d1.length(), range.lo, range.hi, 1e-13)
+        crate::props::quadrature::integrate_1d(
+            |t| self.derivs(t).d1.length(),
+            range.lo,
+            range.hi,
+            1e-13,
+        )
     }
 }
 

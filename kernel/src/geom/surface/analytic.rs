@@ -33,7 +33,12 @@ impl Plane {
         (p - self.frame.origin).dot(self.frame.z)
     }
     pub fn transformed(&self, t: &DAffine3) -> (Plane, UvMap) {
-        (Plane { frame: self.frame.transformed_keep_z(t) }, UvMap::mirror_v_if(crate::math::is_mirror(t)))
+        (
+            Plane {
+                frame: self.frame.transformed_keep_z(t),
+            },
+            UvMap::mirror_v_if(crate::math::is_mirror(t)),
+        )
     }
 }
 
@@ -64,7 +69,13 @@ impl Cylinder {
         DVec2::new(angle_0_tau(l.y, l.x), l.z)
     }
     pub fn transformed(&self, t: &DAffine3) -> (Cylinder, UvMap) {
-        (Cylinder { frame: self.frame.transformed_keep_z(t), radius: self.radius }, UvMap::mirror_u_periodic_if(crate::math::is_mirror(t)))
+        (
+            Cylinder {
+                frame: self.frame.transformed_keep_z(t),
+                radius: self.radius,
+            },
+            UvMap::mirror_u_periodic_if(crate::math::is_mirror(t)),
+        )
     }
 }
 
@@ -124,7 +135,13 @@ impl Cone {
         }
     }
     pub fn transformed(&self, t: &DAffine3) -> (Cone, UvMap) {
-        (Cone { frame: self.frame.transformed_keep_z(t), ..*self }, UvMap::mirror_u_periodic_if(crate::math::is_mirror(t)))
+        (
+            Cone {
+                frame: self.frame.transformed_keep_z(t),
+                ..*self
+            },
+            UvMap::mirror_u_periodic_if(crate::math::is_mirror(t)),
+        )
     }
 }
 
@@ -155,12 +172,26 @@ impl Sphere {
     pub fn invert(&self, p: DVec3) -> DVec2 {
         let l = self.frame.to_local(p);
         let rho = (l.x * l.x + l.y * l.y).sqrt();
-        let u = if rho > 0.0 { angle_0_tau(l.y, l.x) } else { 0.0 };
-        let v = if rho > 0.0 || l.z != 0.0 { l.z.atan2(rho) } else { 0.0 };
+        let u = if rho > 0.0 {
+            angle_0_tau(l.y, l.x)
+        } else {
+            0.0
+        };
+        let v = if rho > 0.0 || l.z != 0.0 {
+            l.z.atan2(rho)
+        } else {
+            0.0
+        };
         DVec2::new(u, v.clamp(-FRAC_PI_2, FRAC_PI_2))
     }
     pub fn transformed(&self, t: &DAffine3) -> (Sphere, UvMap) {
-        (Sphere { frame: self.frame.transformed_keep_z(t), radius: self.radius }, UvMap::mirror_u_periodic_if(crate::math::is_mirror(t)))
+        (
+            Sphere {
+                frame: self.frame.transformed_keep_z(t),
+                radius: self.radius,
+            },
+            UvMap::mirror_u_periodic_if(crate::math::is_mirror(t)),
+        )
     }
 }
 
@@ -193,10 +224,20 @@ impl Torus {
     pub fn invert(&self, p: DVec3) -> DVec2 {
         let l = self.frame.to_local(p);
         let rho = (l.x * l.x + l.y * l.y).sqrt();
-        let u = if rho > 0.0 { angle_0_tau(l.y, l.x) } else { 0.0 };
+        let u = if rho > 0.0 {
+            angle_0_tau(l.y, l.x)
+        } else {
+            0.0
+        };
         DVec2::new(u, angle_0_tau(l.z, rho - self.major))
     }
     pub fn transformed(&self, t: &DAffine3) -> (Torus, UvMap) {
-        (Torus { frame: self.frame.transformed_keep_z(t), ..*self }, UvMap::mirror_u_periodic_if(crate::math::is_mirror(t)))
+        (
+            Torus {
+                frame: self.frame.transformed_keep_z(t),
+                ..*self
+            },
+            UvMap::mirror_u_periodic_if(crate::math::is_mirror(t)),
+        )
     }
 }

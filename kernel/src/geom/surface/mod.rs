@@ -27,7 +27,14 @@ impl SurfaceDerivs {
         [self.p, self.du, self.dv, self.duu, self.duv, self.dvv]
     }
     pub fn from_array(a: [DVec3; 6]) -> SurfaceDerivs {
-        SurfaceDerivs { p: a[0], du: a[1], dv: a[2], duu: a[3], duv: a[4], dvv: a[5] }
+        SurfaceDerivs {
+            p: a[0],
+            du: a[1],
+            dv: a[2],
+            duu: a[3],
+            duv: a[4],
+            dvv: a[5],
+        }
     }
     /// `Su × Sv` (not normalised; zero at poles).
     pub fn normal_raw(&self) -> DVec3 {
@@ -85,7 +92,11 @@ impl Surface {
         // Degenerate: step slightly into the domain along v (poles lie on v boundaries).
         let vr = self.v_domain();
         let h = 1e-7 * if vr.is_finite() { vr.len() } else { 1.0 };
-        let v2 = if vr.is_finite() && v + h > vr.hi { v - h } else { v + h };
+        let v2 = if vr.is_finite() && v + h > vr.hi {
+            v - h
+        } else {
+            v + h
+        };
         let d2 = self.derivs(u, v2);
         d2.normal_raw().normalize_or_zero()
     }
@@ -117,7 +128,9 @@ impl Surface {
 
     pub fn u_period(&self) -> Option<f64> {
         match self {
-            Surface::Cylinder(_) | Surface::Cone(_) | Surface::Sphere(_) | Surface::Torus(_) => Some(TAU),
+            Surface::Cylinder(_) | Surface::Cone(_) | Surface::Sphere(_) | Surface::Torus(_) => {
+                Some(TAU)
+            }
             Surface::Revolution(_) => Some(TAU),
             Surface::Extrusion(s) => s.curve.period(),
             Surface::Plane(_) | Surface::Nurbs(_) => None,
@@ -185,9 +198,14 @@ impl Surface {
         let hv = v_range.len() / N as f64;
         for i in 0..=N {
             for j in 0..=N {
-                let d = self.derivs(u_range.lerp(i as f64 / N as f64), v_range.lerp(j as f64 / N as f64));
+                let d = self.derivs(
+                    u_range.lerp(i as f64 / N as f64),
+                    v_range.lerp(j as f64 / N as f64),
+                );
                 b.include(d.p);
-                let s = d.duu.length() * hu * hu + 2.0 * d.duv.length() * hu * hv + d.dvv.length() * hv * hv;
+                let s = d.duu.length() * hu * hu
+                    + 2.0 * d.duv.length() * hu * hv
+                    + d.dvv.length() * hv * hv;
                 bend = bend.max(s);
             }
         }
@@ -203,14 +221,35 @@ impl Surface {
     /// [`UvMap::flips_normal`].
     pub fn transformed(&self, t: &DAffine3) -> (Surface, UvMap) {
         match self {
-            Surface::Plane(s) => { let (s, m) = s.transformed(t); (Surface::Plane(s), m) }
-            Surface::Cylinder(s) => { let (s, m) = s.transformed(t); (Surface::Cylinder(s), m) }
-            Surface::Cone(s) => { let (s, m) = s.transformed(t); (Surface::Cone(s), m) }
-            Surface::Sphere(s) => { let (s, m) = s.transformed(t); (Surface::Sphere(s), m) }
-            Surface::Torus(s) => { let (s, m) = s.transformed(t); (Surface::Torus(s), m) }
+            Surface::Plane(s) => {
+                let (s, m) = s.transformed(t);
+                (Surface::Plane(s), m)
+            }
+            Surface::Cylinder(s) => {
+                let (s, m) = s.transformed(t);
+                (Surface::Cylinder(s), m)
+            }
+            Surface::Cone(s) => {
+                let (s, m) = s.transformed(t);
+                (Surface::Cone(s), m)
+            }
+            Surface::Sphere(s) => {
+                let (s, m) = s.transformed(t);
+                (Surface::Sphere(s), m)
+            }
+            Surface::Torus(s) => {
+                let (s, m) = s.transformed(t);
+                (Surface::Torus(s), m)
+            }
             Surface::Nurbs(s) => (Surface::Nurbs(s.transformed(t)), UvMap::IDENTITY),
-            Surface::Revolution(s) => { let (s, m) = s.transformed(t); (Surface::Revolution(s), m) }
-            Surface::Extrusion(s) => { let (s, m) = s.transformed(t); (Surface::Extrusion(s), m) }
+            Surface::Revolution(s) => {
+                let (s, m) = s.transformed(t);
+                (Surface::Revolution(s), m)
+            }
+            Surface::Extrusion(s) => {
+                let (s, m) = s.transformed(t);
+                (Surface::Extrusion(s), m)
+            }
         }
     }
 
@@ -237,12 +276,18 @@ pub struct UvMap {
 }
 
 impl UvMap {
-    pub const IDENTITY: UvMap = UvMap { scale: DVec2::ONE, offset: DVec2::ZERO };
+    pub const IDENTITY: UvMap = UvMap {
+        scale: DVec2::ONE,
+        offset: DVec2::ZERO,
+    };
 
     /// `(u, v) -> (2 pi - u, v)` when `mirror`, else identity.
     pub fn mirror_u_periodic_if(mirror: bool) -> UvMap {
         if mirror {
-            UvMap { scale: DVec2::new(-1.0, 1.0), offset: DVec2::new(TAU, 0.0) }
+            UvMap {
+                scale: DVec2::new(-1.0, 1.0),
+                offset: DVec2::new(TAU, 0.0),
+            }
         } else {
             UvMap::IDENTITY
         }
@@ -251,7 +296,10 @@ impl UvMap {
     /// `(u, v) -> (u, -v)` when `mirror`, else identity.
     pub fn mirror_v_if(mirror: bool) -> UvMap {
         if mirror {
-            UvMap { scale: DVec2::new(1.0, -1.0), offset: DVec2::ZERO }
+            UvMap {
+                scale: DVec2::new(1.0, -1.0),
+                offset: DVec2::ZERO,
+            }
         } else {
             UvMap::IDENTITY
         }
