@@ -13,6 +13,7 @@ pub mod error;
 pub mod index;
 pub mod io;
 pub mod knn;
+pub mod morph;
 pub mod normals;
 pub mod outliers;
 pub mod pca;
