@@ -330,3 +330,28 @@ fn usage_errors_exit_2() {
     ]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
 }
+
+#[test]
+fn elliptic_arc_profile_with_external_reference_geometry() {
+    // A half ellipse closed by its major axis, revolved about an external (reference) line on
+    // that axis: a prolate spheroid, V = 4/3 pi b^2 a (a = 9 along the axis, b = 4). The
+    // external line is the axis and takes no part in the profile.
+    let dir = tempfile::tempdir().unwrap();
+    let text = format!(
+        "{GOOD_HEAD}[[sketch]]\nid = \"s\"\nplane = \"XY\"\nentities = [\n\
+         {{ id = \"e\", type = \"elliptic_arc\", center = [0, 0], major = 9, minor = 4, start_deg = 0, end_deg = 180 }},\n\
+         {{ id = \"l\", type = \"line\", from = [-9, 0], to = [9, 0] }},\n\
+         {{ id = \"ax\", type = \"line\", from = [-20, 0], to = [20, 0], external = true }},\n]\n\
+         [[feature]]\nid = \"rev\"\ntype = \"revolve\"\nsketch = \"s\"\naxis = \"ax\"\n"
+    );
+    let model = model_file(dir.path(), "spheroid.toml", &text);
+    let (_, r) = build(&model, &[], dir.path());
+    let p = part(&r);
+    assert_eq!(p["valid"], true);
+    let v = 4.0 / 3.0 * PI * 4.0 * 4.0 * 9.0;
+    assert!(
+        rel(p["volume"].as_f64().unwrap(), v) < 1e-9,
+        "volume {} vs {v}",
+        p["volume"]
+    );
+}

@@ -102,6 +102,10 @@ pub enum EntitySpec {
         at: Point2Spec,
         #[serde(default)]
         construction: bool,
+        /// Fixed reference geometry (from a scan wireframe or another feature): never moved
+        /// by the solver, never part of a profile.
+        #[serde(default)]
+        external: bool,
     },
     Line {
         id: String,
@@ -109,6 +113,10 @@ pub enum EntitySpec {
         to: Point2Spec,
         #[serde(default)]
         construction: bool,
+        /// Fixed reference geometry (from a scan wireframe or another feature): never moved
+        /// by the solver, never part of a profile.
+        #[serde(default)]
+        external: bool,
     },
     /// Counter-clockwise from `start_deg` to `end_deg` (degrees).
     Arc {
@@ -119,6 +127,10 @@ pub enum EntitySpec {
         end_deg: Value,
         #[serde(default)]
         construction: bool,
+        /// Fixed reference geometry (from a scan wireframe or another feature): never moved
+        /// by the solver, never part of a profile.
+        #[serde(default)]
+        external: bool,
     },
     Circle {
         id: String,
@@ -126,6 +138,10 @@ pub enum EntitySpec {
         radius: Value,
         #[serde(default)]
         construction: bool,
+        /// Fixed reference geometry (from a scan wireframe or another feature): never moved
+        /// by the solver, never part of a profile.
+        #[serde(default)]
+        external: bool,
     },
     /// A full ellipse, major axis at `angle_deg` from the sketch x axis.
     Ellipse {
@@ -137,6 +153,26 @@ pub enum EntitySpec {
         angle_deg: Option<Value>,
         #[serde(default)]
         construction: bool,
+        /// Fixed reference geometry (from a scan wireframe or another feature): never moved
+        /// by the solver, never part of a profile.
+        #[serde(default)]
+        external: bool,
+    },
+    /// An arc of an ellipse, counter-clockwise in the eccentric parameter from `start_deg` to
+    /// `end_deg` (degrees).
+    EllipticArc {
+        id: String,
+        center: Point2Spec,
+        major: Value,
+        minor: Value,
+        #[serde(default)]
+        angle_deg: Option<Value>,
+        start_deg: Value,
+        end_deg: Value,
+        #[serde(default)]
+        construction: bool,
+        #[serde(default)]
+        external: bool,
     },
     /// A C2 cubic B-spline interpolated through `points` (at least 3).
     Bspline {
@@ -144,6 +180,10 @@ pub enum EntitySpec {
         points: Vec<Point2Spec>,
         #[serde(default)]
         construction: bool,
+        /// Fixed reference geometry (from a scan wireframe or another feature): never moved
+        /// by the solver, never part of a profile.
+        #[serde(default)]
+        external: bool,
     },
 }
 
@@ -155,6 +195,7 @@ impl EntitySpec {
             | EntitySpec::Arc { id, .. }
             | EntitySpec::Circle { id, .. }
             | EntitySpec::Ellipse { id, .. }
+            | EntitySpec::EllipticArc { id, .. }
             | EntitySpec::Bspline { id, .. } => id,
         }
     }
@@ -165,7 +206,19 @@ impl EntitySpec {
             | EntitySpec::Arc { construction, .. }
             | EntitySpec::Circle { construction, .. }
             | EntitySpec::Ellipse { construction, .. }
+            | EntitySpec::EllipticArc { construction, .. }
             | EntitySpec::Bspline { construction, .. } => *construction,
+        }
+    }
+    pub fn external(&self) -> bool {
+        match self {
+            EntitySpec::Point { external, .. }
+            | EntitySpec::Line { external, .. }
+            | EntitySpec::Arc { external, .. }
+            | EntitySpec::Circle { external, .. }
+            | EntitySpec::Ellipse { external, .. }
+            | EntitySpec::EllipticArc { external, .. }
+            | EntitySpec::Bspline { external, .. } => *external,
         }
     }
 }

@@ -126,14 +126,10 @@ pub fn to_solver_entity(
             end_deg,
             ..
         } => {
-            let a0 = params.eval(start_deg)?.to_radians();
-            let mut a1 = params.eval(end_deg)?.to_radians();
-            while a1 <= a0 {
-                a1 += std::f64::consts::TAU;
-            }
-            if a1 - a0 >= std::f64::consts::TAU {
-                a1 -= std::f64::consts::TAU;
-            }
+            let (a0, a1) = ccw_sweep(
+                params.eval(start_deg)?.to_radians(),
+                params.eval(end_deg)?.to_radians(),
+            );
             Geometry::Arc {
                 center: p2(params, center)?,
                 radius: positive("radius", id, params.eval(radius)?)?,
@@ -168,6 +164,35 @@ pub fn to_solver_entity(
                 rotation,
             }
         }
+        EntitySpec::EllipticArc {
+            id,
+            center,
+            major,
+            minor,
+            angle_deg,
+            start_deg,
+            end_deg,
+            ..
+        } => {
+            let a = positive("major radius", id, params.eval(major)?)?;
+            let b = positive("minor radius", id, params.eval(minor)?)?;
+            let rotation = match angle_deg {
+                Some(v) => params.eval(v)?.to_radians(),
+                None => 0.0,
+            };
+            let (t0, t1) = ccw_sweep(
+                params.eval(start_deg)?.to_radians(),
+                params.eval(end_deg)?.to_radians(),
+            );
+            Geometry::EllipticArc {
+                center: p2(params, center)?,
+                major: a,
+                minor: b,
+                rotation,
+                start_param: t0,
+                end_param: t1,
+            }
+        }
         EntitySpec::Bspline { points, .. } => Geometry::Bspline {
             points: points
                 .iter()
@@ -178,9 +203,22 @@ pub fn to_solver_entity(
     Ok(sketch::EntitySpec {
         id: e.id().to_string(),
         construction: e.construction(),
-        external: false,
+        external: e.external(),
         geometry,
     })
+}
+
+/// Start and end angles (radians) of a counter-clockwise sweep from `a0` to `a1`, the sweep in
+/// `(0, 2 pi)`: `a1` is moved by whole turns to lie after `a0`.
+fn ccw_sweep(a0: f64, a1: f64) -> (f64, f64) {
+    let mut a1 = a1;
+    while a1 <= a0 {
+        a1 += std::f64::consts::TAU;
+    }
+    while a1 - a0 >= std::f64::consts::TAU {
+        a1 -= std::f64::consts::TAU;
+    }
+    (a0, a1)
 }
 
 /// One model constraint (a TOML table with the solver's keys) with its values evaluated:
