@@ -6,6 +6,7 @@
 
 use glam::DVec2;
 
+use super::surface::UvMap;
 use super::{Interval, NurbsCurve2};
 
 /// Point and first two derivatives of a 2D curve.
@@ -109,10 +110,21 @@ impl Curve2 {
 
     /// The curve translated by `d` (used to shift pcurves by a period across a seam).
     pub fn translated(&self, d: DVec2) -> Curve2 {
+        self.mapped(&UvMap {
+            scale: DVec2::ONE,
+            offset: d,
+        })
+    }
+
+    /// The curve `m ∘ c` under a change of surface parametrisation: its point at `t` is
+    /// `m.apply(c(t))`, so a pcurve stays "same parameter" with its edge. The map is diagonal
+    /// with `±1` scales, so conic axes stay orthonormal (possibly changing handedness) and
+    /// B-spline control points map as points (affine invariance): exact for every kind.
+    pub fn mapped(&self, m: &UvMap) -> Curve2 {
         match self {
             Curve2::Line { origin, dir } => Curve2::Line {
-                origin: *origin + d,
-                dir: *dir,
+                origin: m.apply(*origin),
+                dir: m.apply_vector(*dir),
             },
             Curve2::Circle {
                 center,
@@ -120,9 +132,9 @@ impl Curve2 {
                 y,
                 radius,
             } => Curve2::Circle {
-                center: *center + d,
-                x: *x,
-                y: *y,
+                center: m.apply(*center),
+                x: m.apply_vector(*x),
+                y: m.apply_vector(*y),
                 radius: *radius,
             },
             Curve2::Ellipse {
@@ -132,13 +144,18 @@ impl Curve2 {
                 major,
                 minor,
             } => Curve2::Ellipse {
-                center: *center + d,
-                x: *x,
-                y: *y,
+                center: m.apply(*center),
+                x: m.apply_vector(*x),
+                y: m.apply_vector(*y),
                 major: *major,
                 minor: *minor,
             },
-            Curve2::Nurbs(n) => Curve2::Nurbs(n.translated(d)),
+            Curve2::Nurbs(n) => Curve2::Nurbs(super::nurbs::NurbsCurveG {
+                degree: n.degree,
+                knots: n.knots.clone(),
+                ctrl: n.ctrl.iter().map(|&p| m.apply(p)).collect(),
+                weights: n.weights.clone(),
+            }),
         }
     }
 
@@ -150,6 +167,42 @@ impl Curve2 {
                 Interval::new(0.0, std::f64::consts::TAU)
             }
             Curve2::Nurbs(n) => n.domain(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mapped_curves_commute_with_the_map() {
+        let m = UvMap {
+            scale: DVec2::new(-1.0, 1.0),
+            offset: DVec2::new(std::f64::consts::TAU, 0.5),
+        };
+        let cs = [
+            Curve2::line(DVec2::new(1.0, 2.0), DVec2::new(0.3, -0.7)),
+            Curve2::circle_ccw(DVec2::new(-1.0, 0.5), 2.0),
+            Curve2::Ellipse {
+                center: DVec2::new(0.2, 0.1),
+                x: DVec2::Y,
+                y: -DVec2::X,
+                major: 3.0,
+                minor: 1.0,
+            },
+        ];
+        let shift = UvMap {
+            scale: DVec2::ONE,
+            offset: DVec2::new(0.25, -4.0),
+        };
+        for c in &cs {
+            for (mc, map) in [(c.mapped(&m), m), (c.translated(shift.offset), shift)] {
+                for k in 0..10 {
+                    let t = 0.37 * k as f64;
+                    assert!(mc.point(t).distance(map.apply(c.point(t))) < 1e-13);
+                }
+            }
         }
     }
 }

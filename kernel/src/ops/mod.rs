@@ -19,7 +19,6 @@ pub mod profile_geom;
 pub mod profile_intersect;
 pub mod sweep_util;
 pub mod transform;
-pub mod uv_map;
 
 pub use extrude::{extrude, extrude_along, Extent};
 pub use primitives::{make_box, make_cylinder};

@@ -2,7 +2,7 @@
 //!
 //! Points and curves move as they are (parametrisation kept). Each surface moves with
 //! [`Surface::transformed`], which may re-parametrise it by a [`crate::geom::surface::UvMap`];
-//! every pcurve of that face is mapped by it ([`super::uv_map::mapped`]) so pcurves stay on
+//! every pcurve of that face is mapped by it ([`crate::geom::Curve2::mapped`]) so pcurves stay on
 //! their edges. A face flips its sense when the map says its natural normal no longer points
 //! out ([`crate::geom::surface::UvMap::flips_normal`]).
 //!
@@ -15,7 +15,6 @@
 
 use glam::{DAffine3, DMat3, DQuat, DVec3};
 
-use super::uv_map::mapped;
 use crate::body::Body;
 use crate::error::{KernelError, Result};
 use crate::geom::{Line, Plane};
@@ -49,7 +48,7 @@ pub fn transformed(body: &Body, t: &DAffine3, tol: &Tolerance) -> Result<Body> {
         if !map.is_identity() {
             for &l in &body.topo.face(f).loops {
                 for &c in &body.topo.lp(l).coedges {
-                    out.pcurves[c.index()] = mapped(body.pcurve(c), &map);
+                    out.pcurves[c.index()] = body.pcurve(c).mapped(&map);
                 }
             }
         }
