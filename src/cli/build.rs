@@ -82,16 +82,8 @@ pub fn run(a: &BuildArgs) -> ExitCode {
         }
     };
     if let Some(path) = &a.report {
-        let text = match serde_json::to_string_pretty(&report) {
-            Ok(t) => t + "\n",
-            Err(e) => {
-                eprintln!("error: serialising the report: {e}");
-                return code(MODEL_FAILED);
-            }
-        };
-        if let Err(e) = export::atomic::write_atomic(path, text.as_bytes()) {
-            eprintln!("error: {}: {e}", path.display());
-            return code(USAGE_OR_IO);
+        if let Err(c) = super::exit::write_json(path, &report) {
+            return c;
         }
     }
     if report.status != "ok" {

@@ -131,16 +131,8 @@ pub fn run(a: &SketchArgs) -> ExitCode {
         reports.push(rep);
     }
     if let Some(path) = &a.report {
-        let text = match serde_json::to_string_pretty(&Report { sketches: reports }) {
-            Ok(t) => t + "\n",
-            Err(e) => {
-                eprintln!("error: serialising the report: {e}");
-                return code(MODEL_FAILED);
-            }
-        };
-        if let Err(e) = export::atomic::write_atomic(path, text.as_bytes()) {
-            eprintln!("error: {}: {e}", path.display());
-            return code(USAGE_OR_IO);
+        if let Err(c) = super::exit::write_json(path, &Report { sketches: reports }) {
+            return c;
         }
     }
     if let Some(base) = &a.svg {
