@@ -18,6 +18,11 @@ fi
 
 echo "== cargo test (unit, integration and doc tests)"
 export CARGO_TERM_COLOR=never
-cargo test --workspace --locked 2>&1
+log=$(mktemp)
+trap 'rm -f "$log"' EXIT
+cargo test --workspace --locked 2>&1 | tee "$log"
 echo "== benchmarks and examples still compile (they are run by scripts/bench.sh, never timed in tests)"
 cargo build --workspace --benches --examples --locked 2>&1
+
+# One closing summary line over every test binary (cargo prints one "test result" per binary).
+awk '/^test result:/ { p += $4; f += $6 } END { printf "tests: %d passed, %d failed\n", p, f }' "$log"
