@@ -355,3 +355,45 @@ fn elliptic_arc_profile_with_external_reference_geometry() {
         p["volume"]
     );
 }
+
+#[test]
+fn a_failed_feature_skips_its_body_and_spares_the_others() {
+    let dir = tempfile::tempdir().unwrap();
+    let feature = |id: &str, body: &str, d: &str| {
+        format!("[[feature]]\nid = \"{id}\"\ntype = \"extrude\"\nsketch = \"s\"\ndistance = {d}\nbody = \"{body}\"\n")
+    };
+    let text = rect_sketch("{ id = \"c\", type = \"circle\", center = [0, 0], radius = 3 },\n")
+        + &feature("bad", "A", "0")
+        + &feature("after", "A", "2")
+        + &feature("other", "B", "4");
+    let model = model_file(dir.path(), "m.toml", &text);
+    let report = dir.path().join("r.json");
+    let stl = dir.path().join("out.stl");
+    let o = recad(&[
+        "build",
+        &model,
+        "--report",
+        report.to_str().unwrap(),
+        "--out",
+        stl.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("feature 'bad'"), "{}", stderr(&o));
+    assert!(!stl.exists(), "no part file from a failed model");
+    let r = read_json(&report);
+    assert_eq!(r["status"], "failed");
+    let status: Vec<(&str, &str)> = r["features"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| (f["id"].as_str().unwrap(), f["status"].as_str().unwrap()))
+        .collect();
+    assert_eq!(
+        status,
+        [("bad", "failed"), ("after", "skipped"), ("other", "ok")]
+    );
+    // The independent body was still built, exactly.
+    let parts = r["parts"].as_array().unwrap();
+    assert_eq!(parts.len(), 1);
+    assert!(rel(parts[0]["volume"].as_f64().unwrap(), PI * 9.0 * 4.0) < 1e-9);
+}

@@ -72,7 +72,7 @@ pub fn regenerate(
     let src = &model.source;
     let mut bodies: Vec<(String, Body)> = Vec::new();
     let mut histories = BTreeMap::new();
-    let mut failed_bodies: BTreeMap<String, String> = BTreeMap::new();
+    let mut failed_bodies: std::collections::BTreeSet<String> = std::collections::BTreeSet::new();
     let mut outcomes = Vec::new();
     for f in &model.spec.features {
         let spec = f.get_ref();
@@ -80,7 +80,7 @@ pub fn regenerate(
         let line = src.line_col(offset).0;
         let body_name = spec.body().to_string();
         let ctx = Some(format!("feature '{}'", spec.id()));
-        if let Some(prev) = failed_bodies.get(&body_name) {
+        if failed_bodies.contains(&body_name) {
             outcomes.push(FeatureOutcome {
                 id: spec.id().into(),
                 body: body_name.clone(),
@@ -89,7 +89,6 @@ pub fn regenerate(
                 ms: 0.0,
                 error: None,
             });
-            let _ = prev;
             continue;
         }
         let t0 = Instant::now();
@@ -121,7 +120,7 @@ pub fn regenerate(
             }
             Err((off, kind)) => {
                 let err = src.error_at(off, ctx, kind);
-                failed_bodies.insert(body_name.clone(), spec.id().to_string());
+                failed_bodies.insert(body_name.clone());
                 outcomes.push(FeatureOutcome {
                     id: spec.id().into(),
                     body: body_name,
