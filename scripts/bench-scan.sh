@@ -15,6 +15,11 @@ while [ $# -gt 0 ]; do
   esac
 done
 py=$("$here/scripts/setup-oracle.sh" | tail -n 1)
+# Open3D's wheel links libusb; Debian ships it separately.
+if ! "$py" -c "import open3d" >/dev/null 2>&1; then
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get install -y libusb-1.0-0 >&2 || { apt-get update >&2 && apt-get install -y libusb-1.0-0 >&2; }
+fi
 work="${RECAD_BENCH_DIR:-$here/target/scan-bench}"
 data="$work/data-$n"; out="$work/results"
 mkdir -p "$data" "$out"
