@@ -151,12 +151,7 @@ pub fn to_solver_entity(
             angle_deg,
             ..
         } => {
-            let a = positive("major radius", id, params.eval(major)?)?;
-            let b = positive("minor radius", id, params.eval(minor)?)?;
-            let rotation = match angle_deg {
-                Some(v) => params.eval(v)?.to_radians(),
-                None => 0.0,
-            };
+            let (a, b, rotation) = ellipse_shape(params, id, major, minor, angle_deg)?;
             Geometry::Ellipse {
                 center: p2(params, center)?,
                 major: a,
@@ -174,12 +169,7 @@ pub fn to_solver_entity(
             end_deg,
             ..
         } => {
-            let a = positive("major radius", id, params.eval(major)?)?;
-            let b = positive("minor radius", id, params.eval(minor)?)?;
-            let rotation = match angle_deg {
-                Some(v) => params.eval(v)?.to_radians(),
-                None => 0.0,
-            };
+            let (a, b, rotation) = ellipse_shape(params, id, major, minor, angle_deg)?;
             let (t0, t1) = ccw_sweep(
                 params.eval(start_deg)?.to_radians(),
                 params.eval(end_deg)?.to_radians(),
@@ -206,6 +196,23 @@ pub fn to_solver_entity(
         external: e.external(),
         geometry,
     })
+}
+
+/// The semi-axes and rotation (radians) of an ellipse or elliptic arc entity.
+fn ellipse_shape(
+    params: &Params,
+    id: &str,
+    major: &Value,
+    minor: &Value,
+    angle_deg: &Option<Value>,
+) -> Result<(f64, f64, f64), ModelErrorKind> {
+    let a = positive("major radius", id, params.eval(major)?)?;
+    let b = positive("minor radius", id, params.eval(minor)?)?;
+    let rotation = match angle_deg {
+        Some(v) => params.eval(v)?.to_radians(),
+        None => 0.0,
+    };
+    Ok((a, b, rotation))
 }
 
 /// Start and end angles (radians) of a counter-clockwise sweep from `a0` to `a1`, the sweep in
